@@ -1,0 +1,90 @@
+// AXI4-Stream channel between two cycle-stepped components of one clock domain.
+//
+// Semantics (a registered FIFO without bypass, as an AXIS data FIFO in RTL):
+//  - at most one push and one pop per cycle;
+//  - a beat pushed in cycle c is visible to the consumer from cycle c+1;
+//  - a slot freed by a pop in cycle c is usable by the producer from cycle c+1;
+//  so depth 1 gives half rate and depth >= 2 gives one beat per cycle.
+// The channel counts beats, bytes (TKEEP), stall cycles (the producer wanted to push and the
+// FIFO was full) and starve cycles (the consumer wanted to pop and the FIFO was empty).
+// commit() ends the cycle; the CycleEngine calls it after all components ticked.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <vector>
+
+namespace zvp {
+
+class StatsRegistry;
+
+struct AxisBeat {
+  std::array<uint64_t, 8> data{};  // TDATA, up to 512 bits, lane 0 = bits 63..0
+  uint64_t keep = ~0ull;           // TKEEP, one bit per byte
+  bool last = false;               // TLAST
+  uint32_t user = 0;               // TUSER
+  uint8_t id = 0;                  // TID
+  uint8_t dest = 0;                // TDEST
+};
+
+class AxisFifo {
+ public:
+  // width_bytes: TDATA width (1..64); depth: FIFO slots (>= 1).
+  AxisFifo(std::string name, unsigned width_bytes, unsigned depth);
+
+  const std::string& name() const { return name_; }
+  unsigned width_bytes() const { return width_bytes_; }
+  unsigned depth() const { return depth_; }
+
+  // Producer side.
+  bool can_push() const { return !pushed_ && count_ < depth_; }
+  // Pushes when there is room and returns true; otherwise counts a stall cycle and returns false.
+  bool try_push(const AxisBeat& b);
+
+  // Consumer side.
+  bool can_pop() const { return !popped_ && visible_ > 0; }
+  const AxisBeat& front() const { return q_.front(); }  // only when can_pop()
+  // Pops into b and returns true; otherwise counts a starve cycle and returns false.
+  bool try_pop(AxisBeat& b);
+  // The consumer looked for a beat but chose not to take one (counts nothing).
+  // Only pops whose wish failed count as starve.
+
+  // End of cycle: pushes become visible, pops free their slots.
+  void commit();
+
+  // Occupancy as seen by the consumer in the current cycle.
+  unsigned occupancy() const { return visible_; }
+  bool empty_and_quiet() const { return count_ == 0 && !pushed_ && !popped_; }
+
+  // Signals of the consumer-side interface in the last committed cycle (for VCD).
+  bool tvalid_last() const { return tvalid_; }
+  bool tready_last() const { return tready_; }
+  bool tlast_last() const { return tlast_; }
+  uint32_t tuser_last() const { return tuser_; }
+
+  uint64_t beats = 0;
+  uint64_t bytes = 0;
+  uint64_t stall_cycles = 0;
+  uint64_t starve_cycles = 0;
+  uint64_t max_occupancy = 0;
+
+  void register_stats(StatsRegistry& reg, const std::string& prefix) const;
+
+ private:
+  std::string name_;
+  unsigned width_bytes_;
+  unsigned depth_;
+  std::deque<AxisBeat> q_;
+  unsigned count_ = 0;    // beats held (committed), the producer's view
+  unsigned visible_ = 0;  // beats the consumer may pop this cycle
+  bool pushed_ = false;
+  bool popped_ = false;
+  bool stalled_ = false;
+  bool starved_ = false;
+  bool pop_wanted_ = false;
+  bool tvalid_ = false, tready_ = false, tlast_ = false;
+  uint32_t tuser_ = 0;
+};
+
+}  // namespace zvp

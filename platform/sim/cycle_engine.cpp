@@ -1,0 +1,53 @@
+#include "cycle_engine.h"
+
+namespace zvp {
+
+AxisFifo& CycleEngine::make_fifo(const std::string& name, unsigned width_bytes, unsigned depth) {
+  owned_.push_back(std::make_unique<AxisFifo>(name, width_bytes, depth));
+  fifos_.push_back(owned_.back().get());
+  return *owned_.back();
+}
+
+void CycleEngine::step() {
+  for (Tickable* t : comps_) t->tick(cycle_);
+  for (AxisFifo* f : fifos_) f->commit();
+  ++cycle_;
+}
+
+bool CycleEngine::all_idle() const {
+  for (const Tickable* t : comps_)
+    if (!t->idle()) return false;
+  for (const AxisFifo* f : fifos_)
+    if (!f->empty_and_quiet()) return false;
+  return true;
+}
+
+uint64_t CycleEngine::run_until(const std::function<bool()>& done, uint64_t max_cycles) {
+  uint64_t n = 0;
+  while (n < max_cycles && !done()) {
+    step();
+    ++n;
+  }
+  return n;
+}
+
+void VectorSource::tick(uint64_t cycle) {
+  if (pos_ >= beats_.size() || cycle < start_ || cycle < next_) return;
+  if (out_.try_push(beats_[pos_])) {
+    ++pos_;
+    next_ = cycle + interval_;
+  }
+}
+
+void VectorSink::tick(uint64_t cycle) {
+  if (expect_ != 0 && beats.size() >= expect_) return;
+  if (cycle < next_) return;
+  AxisBeat b;
+  if (in_.try_pop(b)) {
+    beats.push_back(b);
+    cycles.push_back(cycle);
+    next_ = cycle + interval_;
+  }
+}
+
+}  // namespace zvp

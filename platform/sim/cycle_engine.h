@@ -1,0 +1,95 @@
+// Cycle-stepped execution of the components of one clock domain, without SystemC.
+//
+// A component is a Tickable: tick(cycle) is one rising clock edge. The engine ticks every
+// component once per cycle in registration order and then commits every stream FIFO, so the
+// order of registration never changes the result (FIFOs are registered, see axis.h).
+// The SystemC shell (platform/sc/clock_domain.h) runs the same engine inside an SC_THREAD and
+// synchronises with the kernel only where it must; unit tests run it directly.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "axis.h"
+
+namespace zvp {
+
+constexpr uint64_t kNever = std::numeric_limits<uint64_t>::max();
+
+class Tickable {
+ public:
+  virtual ~Tickable() = default;
+  virtual void tick(uint64_t cycle) = 0;
+  // True when the component has nothing to do until an input arrives (a stream beat, a
+  // register write, a bus response). The engine may skip cycles only when every component
+  // is idle and no FIFO holds data; idle components are not ticked during the skip.
+  virtual bool idle() const { return false; }
+};
+
+class CycleEngine {
+ public:
+  void add(Tickable* t) { comps_.push_back(t); }
+  void add(AxisFifo* f) { fifos_.push_back(f); }
+  // Creates a FIFO owned by the engine and registers it.
+  AxisFifo& make_fifo(const std::string& name, unsigned width_bytes, unsigned depth);
+
+  uint64_t cycle() const { return cycle_; }
+  void set_cycle(uint64_t c) { cycle_ = c; }  // fast-forward over idle time
+
+  // One cycle: tick all, commit all.
+  void step();
+  // Steps until done() is true (checked before each cycle) or max_cycles have run.
+  // Returns the cycles stepped.
+  uint64_t run_until(const std::function<bool()>& done, uint64_t max_cycles = kNever);
+  bool all_idle() const;
+
+  const std::vector<AxisFifo*>& fifos() const { return fifos_; }
+
+ private:
+  uint64_t cycle_ = 0;
+  std::vector<Tickable*> comps_;
+  std::vector<AxisFifo*> fifos_;
+  std::vector<std::unique_ptr<AxisFifo>> owned_;
+};
+
+// Test and scenario helpers: a stream source fed from a vector, and a sink that accepts one
+// beat every `interval` cycles (throttling), both Tickables.
+class VectorSource final : public Tickable {
+ public:
+  VectorSource(AxisFifo& out, std::vector<AxisBeat> beats, unsigned interval = 1,
+               uint64_t start_cycle = 0)
+      : out_(out), beats_(std::move(beats)), interval_(interval), start_(start_cycle) {}
+  void tick(uint64_t cycle) override;
+  bool idle() const override { return pos_ >= beats_.size(); }
+  bool done() const { return pos_ >= beats_.size(); }
+  size_t sent() const { return pos_; }
+
+ private:
+  AxisFifo& out_;
+  std::vector<AxisBeat> beats_;
+  unsigned interval_;
+  uint64_t start_;
+  size_t pos_ = 0;
+  uint64_t next_ = 0;
+};
+
+class VectorSink final : public Tickable {
+ public:
+  explicit VectorSink(AxisFifo& in, unsigned interval = 1, size_t expect = 0)
+      : in_(in), interval_(interval), expect_(expect) {}
+  void tick(uint64_t cycle) override;
+  bool idle() const override { return expect_ != 0 && beats.size() >= expect_; }
+  std::vector<AxisBeat> beats;
+  std::vector<uint64_t> cycles;  // cycle in which each beat was accepted
+
+ private:
+  AxisFifo& in_;
+  unsigned interval_;
+  size_t expect_;
+  uint64_t next_ = 0;
+};
+
+}  // namespace zvp
