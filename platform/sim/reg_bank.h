@@ -1,0 +1,109 @@
+// Declarative AXI4-Lite register bank (pure C++, shared by IP cores and their SystemC shells).
+//
+// Each register has an offset, a reset value, a mask of writable bits, a mask of
+// write-1-to-clear bits and optional hooks. Unknown offsets and unaligned accesses answer an
+// error, which the shell turns into TLM_ADDRESS_ERROR_RESPONSE (SLVERR/DECERR on the bus).
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+
+namespace zvp {
+
+enum class RegStatus { Ok, AddressError };
+
+struct RegDef {
+  std::string name;
+  uint32_t reset = 0;
+  uint32_t rw_mask = 0xFFFFFFFFu;  // bits a write stores
+  uint32_t w1c_mask = 0;           // bits a write of 1 clears
+  // Called after a write with the value as stored; may change other state.
+  std::function<void(uint32_t stored, uint32_t written)> on_write;
+  // Called on a read; returns the value to answer (default: the stored value).
+  std::function<uint32_t(uint32_t stored)> on_read;
+};
+
+class RegBank {
+ public:
+  explicit RegBank(std::string name = "regs") : name_(std::move(name)) {}
+
+  void add(uint32_t offset, RegDef def);
+  void reset();
+
+  RegStatus read(uint32_t offset, uint32_t& value);
+  RegStatus write(uint32_t offset, uint32_t value, uint32_t byte_strobe = 0xF);
+
+  // Back door for the IP itself (status bits, counters); never used by firmware.
+  uint32_t get(uint32_t offset) const;
+  void set(uint32_t offset, uint32_t value);
+  void set_bits(uint32_t offset, uint32_t bits) { set(offset, get(offset) | bits); }
+  void clear_bits(uint32_t offset, uint32_t bits) { set(offset, get(offset) & ~bits); }
+  bool has(uint32_t offset) const { return regs_.count(offset) != 0; }
+  const std::string& name() const { return name_; }
+
+  uint64_t reads = 0, writes = 0, errors = 0;
+
+ private:
+  struct Reg {
+    RegDef def;
+    uint32_t value = 0;
+  };
+  std::string name_;
+  std::map<uint32_t, Reg> regs_;
+};
+
+inline void RegBank::add(uint32_t offset, RegDef def) {
+  Reg r;
+  r.value = def.reset;
+  r.def = std::move(def);
+  regs_[offset] = std::move(r);
+}
+
+inline void RegBank::reset() {
+  for (auto& kv : regs_) kv.second.value = kv.second.def.reset;
+}
+
+inline RegStatus RegBank::read(uint32_t offset, uint32_t& value) {
+  auto it = regs_.find(offset);
+  if ((offset & 3) || it == regs_.end()) {
+    ++errors;
+    return RegStatus::AddressError;
+  }
+  ++reads;
+  value = it->second.def.on_read ? it->second.def.on_read(it->second.value) : it->second.value;
+  return RegStatus::Ok;
+}
+
+inline RegStatus RegBank::write(uint32_t offset, uint32_t value, uint32_t byte_strobe) {
+  auto it = regs_.find(offset);
+  if ((offset & 3) || it == regs_.end()) {
+    ++errors;
+    return RegStatus::AddressError;
+  }
+  ++writes;
+  uint32_t lanes = 0;
+  for (int i = 0; i < 4; ++i)
+    if (byte_strobe & (1u << i)) lanes |= 0xFFu << (8 * i);
+  Reg& r = it->second;
+  const RegDef& d = r.def;
+  uint32_t v = r.value;
+  v &= ~(value & d.w1c_mask & lanes);                       // write-1-to-clear
+  uint32_t wmask = d.rw_mask & ~d.w1c_mask & lanes;
+  v = (v & ~wmask) | (value & wmask);
+  r.value = v;
+  if (d.on_write) d.on_write(r.value, value);
+  return RegStatus::Ok;
+}
+
+inline uint32_t RegBank::get(uint32_t offset) const {
+  auto it = regs_.find(offset);
+  return it == regs_.end() ? 0 : it->second.value;
+}
+
+inline void RegBank::set(uint32_t offset, uint32_t value) {
+  auto it = regs_.find(offset);
+  if (it != regs_.end()) it->second.value = value;
+}
+
+}  // namespace zvp
