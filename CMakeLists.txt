@@ -15,11 +15,18 @@ include(cmake/Deps.cmake)
 # Pure C++ simulation core (no SystemC): cycle engine, streams, stats, config.
 add_subdirectory(platform)
 
-# PL IPs: every ip/<name>/CMakeLists.txt is picked up.
+# PL IPs: every ip/<name>/CMakeLists.txt is picked up (ZVP_IPS restricts the set, e.g.
+# -DZVP_IPS="axi_dma;iim" or -DZVP_IPS=none).
+set(ZVP_IPS "all" CACHE STRING "IPs to build: all, none, or a ;-list of ip/ folder names")
+set(ZVP_IP_LIST "")
 file(GLOB _ip_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/ip/*)
 foreach(_d ${_ip_dirs})
+  get_filename_component(_ip ${_d} NAME)
   if(EXISTS ${_d}/CMakeLists.txt)
-    add_subdirectory(${_d})
+    if(ZVP_IPS STREQUAL "all" OR _ip IN_LIST ZVP_IPS)
+      add_subdirectory(${_d})
+      list(APPEND ZVP_IP_LIST ${_ip})
+    endif()
   endif()
 endforeach()
 

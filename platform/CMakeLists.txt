@@ -1,1 +1,11 @@
 add_subdirectory(sim)
+
+# SystemC platform: TLM ports, DDR controller, PS, scenario framework.
+add_library(zvp_platform STATIC
+  ps7/ddr_controller.cpp
+  ps7/axi_slave_port.cpp
+  ps7/zynq_ps.cpp
+  sc/traffic_gen.cpp
+  sc/scenario.cpp)
+target_include_directories(zvp_platform PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(zvp_platform PUBLIC zvp_sim PkgConfig::SYSTEMC)

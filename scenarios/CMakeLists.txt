@@ -1,0 +1,7 @@
+# One binary per system; each is a scenario_main() with its own model.
+function(zvp_scenario name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE zvp_platform ${ARGN})
+endfunction()
+
+zvp_scenario(ddr_bw)

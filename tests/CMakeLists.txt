@@ -18,9 +18,8 @@ foreach(_t ${_unit_tests})
 endforeach()
 
 # Tests that live beside an IP: ip/<name>/tests/*.cpp, linked to zvp_ip_<name>.
-file(GLOB _ip_dirs LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/ip/*)
-foreach(_d ${_ip_dirs})
-  get_filename_component(_ip ${_d} NAME)
+foreach(_ip ${ZVP_IP_LIST})
+  set(_d ${CMAKE_SOURCE_DIR}/ip/${_ip})
   file(GLOB _ip_tests ${_d}/tests/*.cpp)
   foreach(_t ${_ip_tests})
     zvp_add_test(${_t} zvp_ip_${_ip} zvp_sim zvp_opencv)

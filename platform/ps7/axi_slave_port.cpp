@@ -1,0 +1,264 @@
+#include "axi_slave_port.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "platform/sim/config.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+using sc_core::sc_time;
+using sc_core::SC_ZERO_TIME;
+
+void SlavePortParams::read(Config& c, const std::string& s) {
+  data_bits = static_cast<unsigned>(c.get_int(s + ".data_bits", data_bits, 32, 128, "AXI data width"));
+  if (data_bits != 32 && data_bits != 64 && data_bits != 128)
+    c.fail(s + ".data_bits", "accepted 32, 64 or 128");
+  clock_mhz = c.get_double(s + ".clock_mhz", clock_mhz, 1, 400, "PL clock of the port interface");
+  rd_accept = static_cast<unsigned>(c.get_int(s + ".rd_accept", rd_accept, 1, 64, "outstanding reads accepted"));
+  wr_accept = static_cast<unsigned>(c.get_int(s + ".wr_accept", wr_accept, 1, 64, "outstanding writes accepted"));
+  rd_fifo_beats = static_cast<unsigned>(c.get_int(s + ".rd_fifo_beats", rd_fifo_beats, 16, 1024,
+                                                  "read data FIFO depth in beats"));
+  wr_fifo_beats = static_cast<unsigned>(c.get_int(s + ".wr_fifo_beats", wr_fifo_beats, 16, 1024,
+                                                  "write data FIFO depth in beats"));
+  latency_cycles = static_cast<unsigned>(c.get_int(s + ".latency_cycles", latency_cycles, 0, 256,
+                                                   "request path latency in port clocks"));
+  resp_latency_cycles = static_cast<unsigned>(c.get_int(
+      s + ".resp_latency_cycles", resp_latency_cycles, 0, 256, "response path latency in port clocks"));
+  if (rd_fifo_beats < max_beats) c.fail(s + ".rd_fifo_beats", "must hold one maximum burst");
+  if (wr_fifo_beats < max_beats) c.fail(s + ".wr_fifo_beats", "must hold one maximum burst");
+}
+
+AxiSlavePort::AxiSlavePort(sc_core::sc_module_name name, const SlavePortParams& p)
+    : sc_module(name), s_axi("s_axi"), m_ddr("m_ddr"), p_(p) {
+  period_ = sc_time(1e6 / p_.clock_mhz, sc_core::SC_PS);
+  s_axi.register_nb_transport_fw(this, &AxiSlavePort::nb_fw);
+  s_axi.register_b_transport(this, &AxiSlavePort::b_transport);
+  m_ddr.register_nb_transport_bw(this, &AxiSlavePort::nb_bw);
+  SC_METHOD(release_proc);
+  sensitive << release_ev_;
+  dont_initialize();
+}
+
+bool AxiSlavePort::fits(bool write, unsigned beats) const {
+  if (write) return wr_out_ < p_.wr_accept && wr_fifo_used_ + beats <= p_.wr_fifo_beats;
+  return rd_out_ < p_.rd_accept && rd_fifo_used_ + beats <= p_.rd_fifo_beats;
+}
+
+static std::string hex(uint64_t v) {
+  char b[24];
+  std::snprintf(b, sizeof b, "0x%08llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph,
+                                       sc_time& d) {
+  if (ph != tlm::BEGIN_REQ) return tlm::TLM_COMPLETED;
+  sc_time now = sc_core::sc_time_stamp() + d;
+  AxiExt a = axi_of(p);
+  const uint64_t addr = p.get_address();
+  const uint32_t len = p.get_data_length();
+  const char* err = axi_burst_error(addr, len, a, p_.max_beats, p_.data_bits / 8);
+  bool decerr = !err && (addr < p_.base || addr + len > p_.base + p_.size);
+  if (err || decerr) {
+    ++st_.errors;
+    p.set_response_status(err ? tlm::TLM_GENERIC_ERROR_RESPONSE : tlm::TLM_ADDRESS_ERROR_RESPONSE);
+    std::string msg = std::string(name()) + ": " + (p.is_write() ? "write" : "read") + " at " +
+                      hex(addr) + " length " + std::to_string(len) + " beats " +
+                      std::to_string(a.beats) + ": " +
+                      (err ? err : "address outside the port's window (DECERR)");
+    SC_REPORT_ERROR("zvp/axi_port", msg.c_str());
+    d += period_ * double(p_.latency_cycles + p_.resp_latency_cycles);
+    ph = tlm::BEGIN_RESP;
+    return tlm::TLM_COMPLETED;
+  }
+  issued_at_[&p] = now;
+  const bool w = p.is_write();
+  if ((w ? pend_wr_ : pend_rd_).empty() && fits(w, a.beats)) {
+    sc_time up;
+    if (forward(p, now, up)) {
+      d = up - sc_core::sc_time_stamp();  // relative to the caller's time
+      ph = tlm::BEGIN_RESP;
+      return tlm::TLM_COMPLETED;
+    }
+    return tlm::TLM_ACCEPTED;
+  }
+  (w ? pend_wr_ : pend_rd_).push_back(Pending{&p, now});
+  return tlm::TLM_ACCEPTED;
+}
+
+bool AxiSlavePort::forward(tlm::tlm_generic_payload& p, sc_time arrival, sc_time& up) {
+  AxiExt a = axi_of(p);
+  const bool w = p.is_write();
+  sc_time now = sc_core::sc_time_stamp();
+  sc_time delay;
+  if (w) {
+    ++wr_out_;
+    wr_fifo_used_ += a.beats;
+    // The PL moves the write beats into the FIFO at one beat per port clock.
+    sc_time start = std::max(arrival, wr_chan_free_);
+    wr_chan_free_ = start + period_ * double(a.beats);
+    delay = wr_chan_free_ - now + period_ * double(p_.latency_cycles);
+  } else {
+    ++rd_out_;
+    rd_fifo_used_ += a.beats;
+    delay = arrival - now + period_ * double(p_.latency_cycles);
+  }
+  if (tracing_) {
+    rd_out_sig_.write(rd_out_);
+    wr_out_sig_.write(wr_out_);
+  }
+  tlm::tlm_phase ph = tlm::BEGIN_REQ;
+  if (m_ddr->nb_transport_fw(p, ph, delay) == tlm::TLM_COMPLETED) {
+    up = on_ddr_done(p, delay);
+    return true;
+  }
+  return false;
+}
+
+sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, sc_time ddr_delay) {
+  AxiExt a = axi_of(p);
+  sc_time now = sc_core::sc_time_stamp();
+  sc_time done_at;
+  if (p.is_write()) {
+    done_at = now + ddr_delay + period_ * double(p_.resp_latency_cycles);
+    schedule_release(now + ddr_delay, true, a.beats);
+  } else {
+    // Read beats leave the FIFO toward the PL at one per port clock.
+    sc_time start = std::max(now + ddr_delay, rd_chan_free_);
+    rd_chan_free_ = start + period_ * double(a.beats);
+    done_at = rd_chan_free_ + period_ * double(p_.resp_latency_cycles);
+    schedule_release(rd_chan_free_, false, a.beats);
+  }
+  auto it = issued_at_.find(&p);
+  if (it != issued_at_.end()) {
+    st_.latency_cycles_sum += static_cast<uint64_t>((done_at - it->second) / period_);
+    issued_at_.erase(it);
+  }
+  if (p.is_write()) {
+    st_.write_bytes += p.get_data_length();
+    ++st_.write_bursts;
+  } else {
+    st_.read_bytes += p.get_data_length();
+    ++st_.read_bursts;
+  }
+  return done_at;
+}
+
+tlm::tlm_sync_enum AxiSlavePort::nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph,
+                                       sc_time& d) {
+  if (ph != tlm::BEGIN_RESP) return tlm::TLM_ACCEPTED;
+  sc_time done_at = on_ddr_done(p, d);
+  respond(p, done_at - sc_core::sc_time_stamp());
+  return tlm::TLM_COMPLETED;
+}
+
+void AxiSlavePort::respond(tlm::tlm_generic_payload& p, sc_time delay) {
+  auto it = blocking_.find(&p);
+  if (it != blocking_.end()) {
+    it->second->delay = delay;
+    it->second->ev.notify(SC_ZERO_TIME);
+    return;
+  }
+  tlm::tlm_phase ph = tlm::BEGIN_RESP;
+  s_axi->nb_transport_bw(p, ph, delay);
+}
+
+void AxiSlavePort::schedule_release(sc_time at, bool write, unsigned beats) {
+  releases_.push_back(Release{at, write, beats});
+  std::push_heap(releases_.begin(), releases_.end(),
+                 [](const Release& a, const Release& b) { return a.at > b.at; });
+  release_ev_.notify(at - sc_core::sc_time_stamp());
+}
+
+void AxiSlavePort::release_proc() {
+  auto cmp = [](const Release& a, const Release& b) { return a.at > b.at; };
+  sc_time now = sc_core::sc_time_stamp();
+  while (!releases_.empty() && releases_.front().at <= now) {
+    Release r = releases_.front();
+    std::pop_heap(releases_.begin(), releases_.end(), cmp);
+    releases_.pop_back();
+    if (r.write) {
+      --wr_out_;
+      wr_fifo_used_ -= r.beats;
+    } else {
+      --rd_out_;
+      rd_fifo_used_ -= r.beats;
+    }
+  }
+  if (tracing_) {
+    rd_out_sig_.write(rd_out_);
+    wr_out_sig_.write(wr_out_);
+  }
+  // Admit waiting bursts in order.
+  for (bool w : {false, true}) {
+    auto& q = w ? pend_wr_ : pend_rd_;
+    while (!q.empty() && fits(w, axi_of(*q.front().p).beats)) {
+      Pending pd = q.front();
+      q.pop_front();
+      st_.stall_cycles += static_cast<uint64_t>((now - pd.arrival) / period_);
+      AxiExt* e = nullptr;
+      pd.p->get_extension(e);
+      if (e) e->wait_time += now - pd.arrival;
+      sc_time up;
+      if (forward(*pd.p, now, up)) respond(*pd.p, up - now);
+    }
+  }
+  if (!releases_.empty()) release_ev_.notify(releases_.front().at - now);
+}
+
+void AxiSlavePort::b_transport(tlm::tlm_generic_payload& p, sc_time& d) {
+  if (d != SC_ZERO_TIME) {
+    wait(d);
+    d = SC_ZERO_TIME;
+  }
+  Waiter w;
+  blocking_[&p] = &w;
+  tlm::tlm_phase ph = tlm::BEGIN_REQ;
+  sc_time delay = SC_ZERO_TIME;
+  if (nb_fw(p, ph, delay) == tlm::TLM_COMPLETED) {
+    blocking_.erase(&p);
+    wait(delay);
+    return;
+  }
+  wait(w.ev);
+  blocking_.erase(&p);
+  wait(w.delay);
+}
+
+void AxiSlavePort::trace(sc_core::sc_trace_file* tf) {
+  tracing_ = true;
+  sc_core::sc_trace(tf, rd_out_sig_, std::string(name()) + ".rd_outstanding");
+  sc_core::sc_trace(tf, wr_out_sig_, std::string(name()) + ".wr_outstanding");
+}
+
+void AxiSlavePort::register_stats(StatsRegistry& reg, const std::string& pre) const {
+  reg.counter(pre + ".read_bytes", &st_.read_bytes, "B", "bytes read by PL masters");
+  reg.counter(pre + ".write_bytes", &st_.write_bytes, "B", "bytes written by PL masters");
+  reg.counter(pre + ".read_bursts", &st_.read_bursts, "bursts", "read bursts");
+  reg.counter(pre + ".write_bursts", &st_.write_bursts, "bursts", "write bursts");
+  reg.counter(pre + ".stall_cycles", &st_.stall_cycles, "cycles",
+              "port clocks bursts waited for acceptance or FIFO space");
+  reg.counter(pre + ".errors", &st_.errors, "count", "bursts answered with an error");
+  reg.derived(pre + ".avg_latency_cycles",
+              [this] {
+                uint64_t n = st_.read_bursts + st_.write_bursts;
+                return n ? double(st_.latency_cycles_sum) / double(n) : 0.0;
+              },
+              "cycles", "mean request-to-response time in port clocks");
+  reg.derived(pre + ".read_gbps",
+              [this] {
+                double t = sc_core::sc_time_stamp().to_seconds();
+                return t > 0 ? st_.read_bytes / t / 1e9 : 0.0;
+              },
+              "GB/s", "read bandwidth over the simulated time");
+  reg.derived(pre + ".write_gbps",
+              [this] {
+                double t = sc_core::sc_time_stamp().to_seconds();
+                return t > 0 ? st_.write_bytes / t / 1e9 : 0.0;
+              },
+              "GB/s", "write bandwidth over the simulated time");
+}
+
+}  // namespace zvp

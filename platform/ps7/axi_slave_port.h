@@ -1,0 +1,105 @@
+// A PS slave port for PL masters: S_AXI_HP0..3 (through the AFI to a DDR controller port) and
+// S_AXI_ACP (through the SCU to L2 and DDR port 0). It checks the AXI3/AXI4 legality of every
+// burst, limits the outstanding reads and writes (acceptance), holds read and write data FIFOs
+// of limited depth and moves data on the PL side at one beat per port clock (UG585 ch. 5).
+// Bursts that break the rules get an error response and a report, and touch no memory.
+#pragma once
+#include <deque>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+#include <tlm_utils/simple_target_socket.h>
+
+#include "platform/axi/axi_ext.h"
+
+namespace zvp {
+
+class Config;
+class StatsRegistry;
+
+struct SlavePortParams {
+  unsigned data_bits = 64;
+  double clock_mhz = 150.0;      // the PL clock of the port's interface (saxihpN_aclk)
+  unsigned max_beats = 16;       // AXI3
+  unsigned rd_accept = 8;        // outstanding reads accepted
+  unsigned wr_accept = 8;        // outstanding writes accepted
+  unsigned rd_fifo_beats = 128;  // read data FIFO, beats of data_bits
+  unsigned wr_fifo_beats = 128;
+  unsigned latency_cycles = 8;       // request path to the DDR controller, port clocks
+  unsigned resp_latency_cycles = 4;  // response path back to the PL, port clocks
+  uint64_t base = 0x00080000;        // address window the port forwards (else DECERR)
+  uint64_t size = 0x3FF80000;
+
+  void read(Config& cfg, const std::string& section);
+};
+
+class AxiSlavePort final : public sc_core::sc_module {
+ public:
+  tlm_utils::simple_target_socket_optional<AxiSlavePort> s_axi;  // from the PL master
+  tlm_utils::simple_initiator_socket<AxiSlavePort> m_ddr;   // to the DDR controller port
+
+  SC_HAS_PROCESS(AxiSlavePort);
+  AxiSlavePort(sc_core::sc_module_name name, const SlavePortParams& p);
+
+  const SlavePortParams& params() const { return p_; }
+  sc_core::sc_time period() const { return period_; }
+  // Lower bound of request-to-response time through this port, given the controller's own.
+  sc_core::sc_time min_latency(sc_core::sc_time ddr_min) const {
+    return period_ * double(p_.latency_cycles + p_.resp_latency_cycles + 1) + ddr_min;
+  }
+
+  struct Stats {
+    uint64_t read_bytes = 0, write_bytes = 0, read_bursts = 0, write_bursts = 0;
+    uint64_t stall_cycles = 0;  // port clocks bursts waited for acceptance or FIFO space
+    uint64_t latency_cycles_sum = 0;  // request to response, port clocks
+    uint64_t errors = 0;
+  };
+  const Stats& stats() const { return st_; }
+  void register_stats(StatsRegistry& reg, const std::string& prefix) const;
+  void trace(sc_core::sc_trace_file* tf);
+
+ private:
+  struct Pending {
+    tlm::tlm_generic_payload* p;
+    sc_core::sc_time arrival;
+  };
+  struct Waiter {
+    sc_core::sc_event ev;
+    sc_core::sc_time delay;
+  };
+  struct Release {
+    sc_core::sc_time at;
+    bool write;
+    unsigned beats;
+  };
+  tlm::tlm_sync_enum nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
+  void b_transport(tlm::tlm_generic_payload& p, sc_core::sc_time& d);
+  tlm::tlm_sync_enum nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
+  bool fits(bool write, unsigned beats) const;
+  // Sends an accepted burst downstream; returns true with `up` set if it completed at once.
+  bool forward(tlm::tlm_generic_payload& p, sc_core::sc_time arrival, sc_core::sc_time& up);
+  // Turns the controller's response delay into this port's delay toward the PL.
+  sc_core::sc_time on_ddr_done(tlm::tlm_generic_payload& p, sc_core::sc_time ddr_delay);
+  void respond(tlm::tlm_generic_payload& p, sc_core::sc_time delay);
+  void release_proc();
+  void schedule_release(sc_core::sc_time at, bool write, unsigned beats);
+
+  SlavePortParams p_;
+  sc_core::sc_time period_;
+  unsigned rd_out_ = 0, wr_out_ = 0, rd_fifo_used_ = 0, wr_fifo_used_ = 0;
+  sc_core::sc_time rd_chan_free_, wr_chan_free_;
+  std::deque<Pending> pend_rd_, pend_wr_;
+  std::unordered_map<tlm::tlm_generic_payload*, sc_core::sc_time> issued_at_;
+  std::unordered_map<tlm::tlm_generic_payload*, Waiter*> blocking_;
+  std::vector<Release> releases_;  // min-heap by time
+  sc_core::sc_event release_ev_;
+  Stats st_;
+  bool tracing_ = false;
+  sc_core::sc_signal<unsigned> rd_out_sig_{"rd_outstanding"}, wr_out_sig_{"wr_outstanding"};
+};
+
+}  // namespace zvp

@@ -1,0 +1,122 @@
+// Zynq DDR memory controller: four AXI ports (0: CPU/ACP through L2, 1: central
+// interconnect, 2: HP0+HP1, 3: HP2+HP3), each fed by one or two sources (one target socket per
+// source: cpu, acp, cic, hp0, hp1, hp2, hp3), an arbiter, a fixed access latency and a bandwidth
+// limit of DDR clock x 2 x bus width x efficiency (UG585 ch. 10). The arbiter decides, at the
+// simulated time the DRAM data bus is free, which queued burst it serves next (round-robin
+// over the ports, or by configured priority). Each port also has its own AXI bandwidth
+// (port width x port clock). Time a burst waits for its turn is counted as stall time of the
+// port and of the master (AxiExt::wait_time).
+#pragma once
+#include <array>
+#include <deque>
+#include <string>
+#include <unordered_map>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_target_socket.h>
+
+#include "platform/axi/axi_ext.h"
+#include "platform/mem/sparse_memory.h"
+
+namespace zvp {
+
+class Config;
+class StatsRegistry;
+
+struct DdrParams {
+  double clock_mhz = 533.333;  // DDR3-1066 on -1/-2 speed grades (UG585)
+  unsigned bus_bits = 32;
+  double eff_seq_read = 0.97;  // UG585 measured efficiencies, 4 HP masters, burst 16
+  double eff_rand_read = 0.92;
+  double eff_seq_write = 0.90;
+  double eff_rand_write = 0.87;
+  unsigned turnaround_cycles = 2;  // DRAM clocks lost when the bus changes direction
+  unsigned latency_cycles = 40;    // fixed access latency, DRAM clocks
+  double port_clock_mhz = 355.0;   // DDR_2x clock of the controller's AXI ports
+  unsigned port_bits = 64;
+  uint64_t size_bytes = 1ull << 30;
+  bool priority_arbitration = false;
+  std::array<int, 4> priority{{0, 0, 0, 0}};  // higher wins when priority_arbitration
+
+  void read(Config& cfg, const std::string& section);
+  double peak_bytes_per_s() const { return clock_mhz * 1e6 * 2.0 * bus_bits / 8.0; }
+};
+
+class DdrController final : public sc_core::sc_module {
+ public:
+  static constexpr unsigned kPorts = 4;
+  static constexpr unsigned kSources = 7;
+  enum Source : unsigned { kCpu = 0, kAcp, kCic, kHp0, kHp1, kHp2, kHp3 };
+  static const char* port_role(unsigned p);
+  static const char* source_name(unsigned s);
+  static unsigned port_of(unsigned source);
+
+  sc_core::sc_vector<tlm_utils::simple_target_socket_tagged_optional<DdrController>> s_axi;
+
+  SC_HAS_PROCESS(DdrController);
+  DdrController(sc_core::sc_module_name name, const DdrParams& p);
+
+  SparseMemory& memory() { return mem_; }
+  const DdrParams& params() const { return p_; }
+  sc_core::sc_time period() const { return period_; }
+  // Lower bound of the time from a request's arrival to its response (empty controller).
+  sc_core::sc_time min_latency(unsigned bytes) const;
+
+  void register_stats(StatsRegistry& reg, const std::string& prefix) const;
+  void trace(sc_core::sc_trace_file* tf);
+
+  struct PortStats {
+    uint64_t read_bytes = 0, write_bytes = 0, read_bursts = 0, write_bursts = 0;
+    uint64_t wait_cycles = 0;  // DRAM clocks requests of this port waited for the arbiter
+  };
+  const PortStats& port_stats(unsigned p) const { return ps_[p]; }
+  uint64_t busy_cycles() const { return static_cast<uint64_t>(busy_ps_ / period_ps_); }
+  uint64_t errors() const { return errors_; }
+
+ private:
+  struct Req {
+    tlm::tlm_generic_payload* p;
+    sc_core::sc_time arrival;
+    unsigned port;
+    unsigned src;
+  };
+  struct Waiter {
+    sc_core::sc_event ev;
+    sc_core::sc_time delay;
+  };
+
+  tlm::tlm_sync_enum nb_fw(int src, tlm::tlm_generic_payload& p, tlm::tlm_phase& ph,
+                           sc_core::sc_time& d);
+  void b_transport(int src, tlm::tlm_generic_payload& p, sc_core::sc_time& d);
+  void arbitrate();
+  // Serves r now; returns the delay from now to its response at this controller's port.
+  sc_core::sc_time serve(const Req& r);
+  void respond(tlm::tlm_generic_payload* p, unsigned src, sc_core::sc_time delay);
+  bool queues_empty() const;
+
+  DdrParams p_;
+  SparseMemory mem_;
+  sc_core::sc_time period_;
+  double period_ps_;
+  double port_ps_per_byte_;
+  std::array<std::deque<Req>, kPorts> q_;
+  std::array<sc_core::sc_time, kPorts> port_free_{};
+  std::array<uint64_t, kSources> next_addr_{};
+  double dram_free_ps_ = 0;  // fractional picoseconds keep the long-run rate exact
+  bool last_write_ = false;
+  unsigned rr_ = 0;
+  sc_core::sc_event wake_;
+  std::unordered_map<tlm::tlm_generic_payload*, Waiter*> blocking_;
+
+  std::array<PortStats, kPorts> ps_{};
+  double busy_ps_ = 0;
+  uint64_t errors_ = 0;
+  uint64_t turnarounds_ = 0;
+  sc_core::sc_signal<bool> busy_sig_{"busy"};
+  bool tracing_ = false;
+  sc_core::sc_event busy_off_ev_;
+  void busy_off();
+};
+
+}  // namespace zvp

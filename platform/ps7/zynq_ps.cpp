@@ -1,0 +1,68 @@
+#include "zynq_ps.h"
+
+#include "platform/sim/config.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+void ZynqParams::read(Config& c) {
+  family = c.get_string("platform.family", family, {"zynq7000", "zynqmp"},
+                        "device family: Zynq-7000 (AXI3 HP, DDR3 32-bit) or Zynq UltraScale+ "
+                        "(AXI4 HP 128-bit, DDR4 64-bit)");
+  const bool mp = family == "zynqmp";
+  // Family defaults (UG585 for Zynq-7000, UG1085 for Zynq UltraScale+).
+  cpu_mhz = mp ? 1200.0 : 666.667;
+  if (mp) {
+    ddr.clock_mhz = 1200.0;  // DDR4-2400
+    ddr.bus_bits = 64;
+    ddr.port_bits = 128;
+    ddr.port_clock_mhz = 533.0;
+    ddr.size_bytes = 4ull << 30;
+  }
+  for (auto& h : hp) {
+    h.data_bits = mp ? 128 : 64;
+    h.max_beats = mp ? 256 : 16;
+    h.base = mp ? 0 : 0x00080000;
+    h.size = mp ? (2ull << 30) : 0x3FF80000;
+    if (mp) h.clock_mhz = 200.0;
+  }
+  acp = hp[0];
+  acp.data_bits = mp ? 128 : 64;
+  cpu_mhz = c.get_double("platform.cpu_mhz", cpu_mhz, 100, 2000, "application CPU clock");
+  ddr.read(c, "ddr");
+  for (unsigned i = 0; i < 4; ++i) hp[i].read(c, "hp" + std::to_string(i));
+  acp.read(c, "acp");
+  if (ddr.size_bytes < hp[0].base + 0x1000) c.fail("ddr.size_mb", "too small for the HP window");
+  for (auto& h : hp) h.size = std::min<uint64_t>(h.size, ddr.size_bytes - h.base);
+  acp.size = std::min<uint64_t>(acp.size, ddr.size_bytes - acp.base);
+}
+
+ZynqPs::ZynqPs(sc_core::sc_module_name name, const ZynqParams& p)
+    : sc_module(name),
+      ddr("ddr", p.ddr),
+      s_axi_hp("s_axi_hp", 4,
+               [&p](const char* n, size_t i) { return new AxiSlavePort(n, p.hp[i]); }),
+      s_axi_acp("s_axi_acp", p.acp),
+      p_(p) {
+  for (unsigned i = 0; i < 4; ++i) s_axi_hp[i].m_ddr.bind(ddr.s_axi[DdrController::kHp0 + i]);
+  s_axi_acp.m_ddr.bind(ddr.s_axi[DdrController::kAcp]);
+}
+
+sc_core::sc_time ZynqPs::min_latency(unsigned port, unsigned bytes) const {
+  const AxiSlavePort& sp = port < 4 ? s_axi_hp[port] : s_axi_acp;
+  return sp.min_latency(ddr.min_latency(bytes));
+}
+
+void ZynqPs::register_stats(StatsRegistry& reg) const {
+  ddr.register_stats(reg, "ports.ddr");
+  for (unsigned i = 0; i < 4; ++i) s_axi_hp[i].register_stats(reg, "ports.hp" + std::to_string(i));
+  s_axi_acp.register_stats(reg, "ports.acp");
+}
+
+void ZynqPs::trace(sc_core::sc_trace_file* tf) {
+  ddr.trace(tf);
+  for (auto& h : s_axi_hp) h.trace(tf);
+  s_axi_acp.trace(tf);
+}
+
+}  // namespace zvp

@@ -1,0 +1,56 @@
+// Command line, configuration, reporting and sweeps shared by every scenario binary.
+//
+//   <scenario> [--config FILE]... [--set section.key=value]... [--dump-config]
+//              [--json FILE] [--vcd FILE] [--quiet]
+//              [--sweep key=v1,v2,...]... [--csv FILE] [--jobs N]
+//
+// Bad input (unknown option or key, wrong type, out of range, inconsistent values, missing
+// file) prints one message naming what is wrong and what is accepted and exits with code 2
+// before anything is simulated. A sweep runs every point of the grid in a child process (one
+// SystemC elaboration per process) and writes one CSV row per point.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <systemc>
+
+#include <nlohmann/json.hpp>
+
+#include "platform/sim/config.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+struct ScenarioEnv {
+  Config& cfg;
+  StatsRegistry& stats;
+  bool tracing = false;  // --vcd given: shells synchronise every cycle and drive signals
+  bool quiet = false;
+  bool progress = false;  // stderr is a terminal and not --quiet
+  double ref_clock_mhz = 0;  // clock whose cycles `sim_cycles_per_wall_s` counts
+  nlohmann::json extra = nlohmann::json::object();  // scenario-specific report sections
+  void report_progress(const std::string& what) const;
+};
+
+class Scenario {
+ public:
+  virtual ~Scenario() = default;
+  // Called after elaboration when --vcd is given.
+  virtual void trace(sc_core::sc_trace_file* /*tf*/) {}
+  // Runs the simulation (sc_start ...). Throws std::runtime_error on a failed run.
+  virtual void run() { sc_core::sc_start(); }
+  // Registers derived results (fps, GB/s ...) once the run is over.
+  virtual void finish() {}
+};
+
+using ScenarioFactory = std::function<std::unique_ptr<Scenario>(ScenarioEnv&)>;
+
+// The whole main of a scenario binary. Returns the process exit code.
+int scenario_main(int argc, char** argv, const std::string& name, const ScenarioFactory& make);
+
+// Exit code for bad input.
+constexpr int kExitBadInput = 2;
+
+}  // namespace zvp

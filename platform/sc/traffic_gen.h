@@ -1,0 +1,84 @@
+// AXI traffic generator for a PS slave port: sequential or random addresses, a read/write
+// mix, a burst length, a number of outstanding transactions and an optional rate limit. It
+// issues at most one address per cycle of its clock and keeps up to `outstanding` bursts in
+// flight, so its demand is min(rate, what the port and the DDR give it).
+#pragma once
+#include <random>
+#include <string>
+#include <vector>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "platform/axi/axi_ext.h"
+
+namespace zvp {
+
+class Config;
+class StatsRegistry;
+
+struct TrafficParams {
+  bool enable = false;
+  std::string pattern = "sequential";  // or "random"
+  double read_fraction = 1.0;
+  unsigned burst_beats = 16;
+  unsigned beat_bytes = 8;
+  unsigned outstanding = 8;
+  double clock_mhz = 150.0;
+  double rate_mbps = 0;           // 0 = as fast as the port accepts (MB/s = 1e6 B/s)
+  uint64_t base = 0x10000000;
+  uint64_t region_bytes = 16 << 20;
+  uint64_t total_bytes = 64 << 20;
+  uint32_t seed = 1;
+
+  void read(Config& cfg, const std::string& section, bool default_enable);
+};
+
+class TrafficGen final : public sc_core::sc_module {
+ public:
+  tlm_utils::simple_initiator_socket<TrafficGen> m_axi;
+
+  SC_HAS_PROCESS(TrafficGen);
+  TrafficGen(sc_core::sc_module_name name, const TrafficParams& p, int master_id);
+
+  bool done() const { return done_; }
+  sc_core::sc_time finish_time() const { return finish_; }
+  sc_core::sc_event& done_event() { return done_ev_; }
+  const TrafficParams& params() const { return p_; }
+
+  uint64_t bytes() const { return bytes_; }
+  uint64_t bursts = 0, read_bursts = 0, write_bursts = 0, errors = 0;
+  uint64_t latency_ps_sum = 0, latency_ps_min = ~0ull, latency_ps_max = 0;
+  uint64_t wait_ps = 0;  // time bursts waited for shared resources on the path
+  uint64_t blocked_ps = 0;  // time the master could not issue (all slots in flight)
+
+  void register_stats(StatsRegistry& reg, const std::string& prefix) const;
+
+ private:
+  struct Slot {
+    tlm::tlm_generic_payload p;
+    AxiExt* ext;
+    std::vector<uint8_t> buf;
+    sc_core::sc_time issued;
+    bool busy = false;
+  };
+  void run();
+  tlm::tlm_sync_enum nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
+  void complete_at(Slot* s, sc_core::sc_time at);
+  void retire(Slot* s);
+
+  TrafficParams p_;
+  int master_;
+  std::vector<Slot> slots_;
+  std::vector<std::pair<sc_core::sc_time, Slot*>> done_heap_;
+  sc_core::sc_event resp_ev_, done_ev_;
+  uint64_t bytes_ = 0, issued_bytes_ = 0;
+  uint64_t seq_addr_ = 0;
+  unsigned in_flight_ = 0;
+  bool done_ = false;
+  sc_core::sc_time finish_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace zvp

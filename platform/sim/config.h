@@ -1,0 +1,77 @@
+// Configuration: INI files with sections (Boost.Program_options parser), every key
+// overridable from the command line (--set section.key=value).
+//
+// Components read their keys while they are built: get_*() records the key with its default,
+// range and description and checks type and range at once. After elaboration,
+// check_all_used() rejects any key of the file or of --set that no component read, so a typo
+// never goes unnoticed. Every error is a ConfigError naming the origin (file or --set), the
+// key, the value and what is accepted; scenario binaries turn it into exit code 2.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace zvp {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Config {
+ public:
+  // Loads an INI file; later files and overrides win over earlier ones.
+  void load_file(const std::string& path);
+  // "section.key=value".
+  void add_override(const std::string& assignment);
+  void set_default_origin(const std::string& o) { origin_default_ = o; }
+
+  int64_t get_int(const std::string& key, int64_t def, int64_t min, int64_t max,
+                  const std::string& desc);
+  double get_double(const std::string& key, double def, double min, double max,
+                    const std::string& desc);
+  bool get_bool(const std::string& key, bool def, const std::string& desc);
+  std::string get_string(const std::string& key, const std::string& def,
+                         const std::vector<std::string>& accepted, const std::string& desc);
+  std::string get_path(const std::string& key, const std::string& def, const std::string& desc);
+
+  bool has(const std::string& key) const { return raw_.count(key) != 0; }
+
+  // Throws ConfigError for keys given but never read.
+  void check_all_used() const;
+  // A consistency check between keys: throws ConfigError naming both.
+  [[noreturn]] void fail(const std::string& key, const std::string& why) const;
+
+  // Effective configuration: every key read, with its value (given or default).
+  void dump_ini(std::ostream& os) const;
+  nlohmann::json to_json() const;
+  const std::vector<std::string>& files() const { return files_; }
+
+ private:
+  struct Raw {
+    std::string value;
+    std::string origin;  // file path or "--set"
+  };
+  struct Used {
+    std::string value;
+    std::string desc;
+    std::string accepted;
+    bool given;
+  };
+  const Raw* raw(const std::string& key) const;
+  [[noreturn]] void bad(const std::string& key, const Raw& r, const std::string& accepted) const;
+  void record(const std::string& key, const std::string& value, const std::string& accepted,
+              const std::string& desc, bool given);
+
+  std::map<std::string, Raw> raw_;
+  std::map<std::string, Used> used_;
+  std::vector<std::string> order_;
+  std::vector<std::string> files_;
+  std::string origin_default_ = "default";
+};
+
+}  // namespace zvp
