@@ -8,7 +8,8 @@ function(zvp_add_test src)
   add_executable(${_name} ${src})
   target_link_libraries(${_name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${_name} PRIVATE ZVP_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
-                                              ZVP_BUILD_DIR="${CMAKE_BINARY_DIR}")
+                                              ZVP_BUILD_DIR="${CMAKE_BINARY_DIR}"
+                                              ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -24,4 +25,24 @@ foreach(_ip ${ZVP_IP_LIST})
   foreach(_t ${_ip_tests})
     zvp_add_test(${_t} zvp_ip_${_ip} zvp_sim zvp_opencv)
   endforeach()
+endforeach()
+
+# SystemC tests: sc_main runs the gtest cases; one elaboration per process.
+add_library(zvp_sc_test_main OBJECT platform/sc_test_main.cpp)
+target_link_libraries(zvp_sc_test_main PUBLIC zvp_platform GTest::gtest)
+file(GLOB _platform_tests ${CMAKE_CURRENT_SOURCE_DIR}/platform/test_*.cpp)
+foreach(_t ${_platform_tests})
+  get_filename_component(_name ${_t} NAME_WE)
+  add_executable(${_name} ${_t} $<TARGET_OBJECTS:zvp_sc_test_main>)
+  target_link_libraries(${_name} PRIVATE zvp_platform GTest::gtest)
+  target_compile_definitions(${_name} PRIVATE ZVP_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+  gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+# System tests drive the scenario binaries a user runs.
+file(GLOB _system_tests ${CMAKE_CURRENT_SOURCE_DIR}/system/test_*.cpp)
+foreach(_t ${_system_tests})
+  zvp_add_test(${_t} nlohmann_json::nlohmann_json)
+  get_filename_component(_name ${_t} NAME_WE)
+  add_dependencies(${_name} ddr_bw)
 endforeach()

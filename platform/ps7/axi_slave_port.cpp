@@ -105,10 +105,6 @@ bool AxiSlavePort::forward(tlm::tlm_generic_payload& p, sc_time arrival, sc_time
     rd_fifo_used_ += a.beats;
     delay = arrival - now + period_ * double(p_.latency_cycles);
   }
-  if (tracing_) {
-    rd_out_sig_.write(rd_out_);
-    wr_out_sig_.write(wr_out_);
-  }
   tlm::tlm_phase ph = tlm::BEGIN_REQ;
   if (m_ddr->nb_transport_fw(p, ph, delay) == tlm::TLM_COMPLETED) {
     up = on_ddr_done(p, delay);
@@ -187,10 +183,6 @@ void AxiSlavePort::release_proc() {
       rd_fifo_used_ -= r.beats;
     }
   }
-  if (tracing_) {
-    rd_out_sig_.write(rd_out_);
-    wr_out_sig_.write(wr_out_);
-  }
   // Admit waiting bursts in order.
   for (bool w : {false, true}) {
     auto& q = w ? pend_wr_ : pend_rd_;
@@ -228,9 +220,9 @@ void AxiSlavePort::b_transport(tlm::tlm_generic_payload& p, sc_time& d) {
 }
 
 void AxiSlavePort::trace(sc_core::sc_trace_file* tf) {
-  tracing_ = true;
-  sc_core::sc_trace(tf, rd_out_sig_, std::string(name()) + ".rd_outstanding");
-  sc_core::sc_trace(tf, wr_out_sig_, std::string(name()) + ".wr_outstanding");
+  // Plain members traced by reference: the VCD samples them at the end of every time step.
+  sc_core::sc_trace(tf, rd_out_, std::string(name()) + ".rd_outstanding");
+  sc_core::sc_trace(tf, wr_out_, std::string(name()) + ".wr_outstanding");
 }
 
 void AxiSlavePort::register_stats(StatsRegistry& reg, const std::string& pre) const {

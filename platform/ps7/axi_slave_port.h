@@ -98,8 +98,6 @@ class AxiSlavePort final : public sc_core::sc_module {
   std::vector<Release> releases_;  // min-heap by time
   sc_core::sc_event release_ev_;
   Stats st_;
-  bool tracing_ = false;
-  sc_core::sc_signal<unsigned> rd_out_sig_{"rd_outstanding"}, wr_out_sig_{"wr_outstanding"};
 };
 
 }  // namespace zvp

@@ -71,7 +71,7 @@ DdrController::DdrController(sc_core::sc_module_name name, const DdrParams& p)
   sensitive << wake_;
   dont_initialize();
   SC_METHOD(busy_off);
-  sensitive << busy_off_ev_;
+  sensitive << busy_off_ev_ << busy_on_ev_;
   dont_initialize();
 }
 
@@ -224,7 +224,7 @@ sc_time DdrController::serve(const Req& r) {
     ++st.read_bursts;
   }
   if (tracing_) {
-    busy_sig_.write(true);
+    busy_on_ev_.notify(SC_ZERO_TIME);
     busy_off_ev_.notify(sc_time(dram_free_ps_ - now_ps, SC_PS));
   }
   double done_ps = std::max(dram_free_ps_, port_free_[r.port].to_seconds() * 1e12);
@@ -232,12 +232,13 @@ sc_time DdrController::serve(const Req& r) {
 }
 
 void DdrController::busy_off() {
-  if (sc_time(dram_free_ps_, SC_PS) <= sc_core::sc_time_stamp()) busy_sig_.write(false);
+  // The only writer of the signal: busy while a burst occupies the data bus.
+  busy_ = sc_time(dram_free_ps_, SC_PS) > sc_core::sc_time_stamp();
 }
 
 void DdrController::trace(sc_core::sc_trace_file* tf) {
   tracing_ = true;
-  sc_core::sc_trace(tf, busy_sig_, std::string(name()) + ".busy");
+  sc_core::sc_trace(tf, busy_, std::string(name()) + ".busy");
 }
 
 void DdrController::register_stats(StatsRegistry& reg, const std::string& pre) const {

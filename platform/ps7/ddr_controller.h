@@ -113,9 +113,9 @@ class DdrController final : public sc_core::sc_module {
   double busy_ps_ = 0;
   uint64_t errors_ = 0;
   uint64_t turnarounds_ = 0;
-  sc_core::sc_signal<bool> busy_sig_{"busy"};
+  bool busy_ = false;  // traced: a burst occupies the data bus
   bool tracing_ = false;
-  sc_core::sc_event busy_off_ev_;
+  sc_core::sc_event busy_off_ev_, busy_on_ev_;
   void busy_off();
 };
 

@@ -283,6 +283,8 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
       return kExitBadInput;
     }
   }
+  // Femtoseconds: clock periods such as 1/150 MHz stay exact to well below a cycle.
+  sc_core::sc_set_time_resolution(1, sc_core::SC_FS);
   configure_reports();
   sc_core::sc_report_handler::set_actions(sc_core::SC_INFO, sc_core::SC_DO_NOTHING);
   sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
@@ -330,7 +332,7 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
       }
     }
     tf = sc_core::sc_create_vcd_trace_file(base.c_str());
-    tf->set_time_unit(1, sc_core::SC_PS);
+    tf->set_time_unit(1, sc_core::SC_FS);
     sc->trace(tf);
   }
   auto t0 = std::chrono::steady_clock::now();

@@ -1,0 +1,184 @@
+// The ddr_bw scenario end to end: config handling (exit codes, messages), DDR bandwidth
+// sharing, sweeps and VCD output, through the binary a user runs.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::string kBin = std::string(ZVP_BUILD_DIR) + "/scenarios/ddr_bw";
+const std::string kCfg = std::string(ZVP_SOURCE_DIR) + "/scenarios/configs/";
+
+struct Result {
+  int code;
+  std::string out;  // stdout + stderr
+};
+
+Result run(const std::string& args) {
+  std::string cmd = kBin + " " + args + " 2>&1";
+  FILE* f = popen(cmd.c_str(), "r");
+  Result r{-1, ""};
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
+  int st = pclose(f);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string tmp(const std::string& name) {
+  return std::string(ZVP_BUILD_DIR) + "/test_tmp_" + name;
+}
+
+nlohmann::json run_json(const std::string& args, const std::string& name) {
+  std::string path = tmp(name + ".json");
+  std::remove(path.c_str());
+  Result r = run(args + " --quiet --json " + path);
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::ifstream in(path);
+  nlohmann::json j;
+  in >> j;
+  return j;
+}
+
+double m(const nlohmann::json& j, const std::string& k) { return j["metrics"][k].get<double>(); }
+
+// DDR3-1066 x32: 533.333 MHz x 2 x 4 B, sequential reads at 97 % (UG585).
+const double kDdrSeqLimit = 533.333e6 * 2 * 4 * 0.97 / 1e9;
+
+}  // namespace
+
+TEST(Config, UnknownKeyExits2AndNamesIt) {
+  Result r = run("--config " + kCfg + "ddr_bw_single.ini --set ddr.clock_mhzz=400");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("ddr.clock_mhzz"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("clock_mhz"), std::string::npos);
+  EXPECT_EQ(r.out.find("== ddr_bw"), std::string::npos) << "nothing may be simulated";
+}
+
+TEST(Config, BadTypeExits2AndNamesKeyValueAndRange) {
+  Result r = run("--set ddr.clock_mhz=fast");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("ddr.clock_mhz"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("'fast'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[100, 2400]"), std::string::npos) << r.out;
+}
+
+TEST(Config, OutOfRangeExits2) {
+  Result r = run("--set tg.hp0.outstanding=0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("tg.hp0.outstanding"), std::string::npos) << r.out;
+}
+
+TEST(Config, InconsistentValuesExit2) {
+  Result r = run("--set tg.hp0.burst_beats=256 --set tg.hp0.beat_bytes=32");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("tg.hp0.burst_beats"), std::string::npos) << r.out;
+}
+
+TEST(Config, MissingFileAndBadOptionExit2) {
+  Result r = run("--config /nonexistent/x.ini");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("/nonexistent/x.ini"), std::string::npos);
+  Result r2 = run("--frobnicate");
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.out.find("--frobnicate"), std::string::npos);
+  Result r3 = run("--set novalue");
+  EXPECT_EQ(r3.code, 2);
+}
+
+TEST(Config, FileErrorNamesTheFile) {
+  std::string path = tmp("bad.ini");
+  std::ofstream(path) << "[ddr]\nlatency_cycles = -5\n";
+  Result r = run("--config " + path);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(path), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ddr.latency_cycles"), std::string::npos);
+}
+
+TEST(Config, OverridesWinAndAreEchoed) {
+  auto j = run_json("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.total_kb=512", "ovr");
+  EXPECT_EQ(j["config"]["tg.hp0.total_kb"], "512");
+  EXPECT_EQ(m(j, "ips.tg_hp0.bytes"), 512 * 1024);
+  Result d = run("--config " + kCfg + "ddr_bw_single.ini --set ddr.latency_cycles=33 --dump-config");
+  EXPECT_EQ(d.code, 0);
+  EXPECT_NE(d.out.find("latency_cycles = 33"), std::string::npos) << d.out;
+}
+
+// One master gets min(its demand, the limit of its path).
+TEST(Ddr, OneMasterGetsItsDemandOrItsPortLimit) {
+  auto j = run_json("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.rate_mbps=500", "one_a");
+  EXPECT_NEAR(m(j, "ips.tg_hp0.gbps"), 0.5, 0.005);
+  auto k = run_json("--config " + kCfg + "ddr_bw_single.ini", "one_b");
+  EXPECT_NEAR(m(k, "ips.tg_hp0.gbps"), 1.2, 0.006);  // 64 bit x 150 MHz
+  EXPECT_EQ(m(k, "ips.tg_hp0.stall_cycles") >= 0, true);
+}
+
+TEST(Ddr, FourSaturatingMastersShareTheLimitFairly) {
+  auto j = run_json("--config " + kCfg + "ddr_bw_4hp.ini", "four");
+  double total = m(j, "total_gbps");
+  EXPECT_NEAR(total, kDdrSeqLimit, 0.01 * kDdrSeqLimit);
+  EXPECT_LE(total, kDdrSeqLimit * 1.0001);
+  for (int i = 0; i < 4; ++i) {
+    double g = m(j, "ips.tg_hp" + std::to_string(i) + ".gbps");
+    EXPECT_NEAR(g, total / 4, 0.05 * total / 4) << "hp" << i;
+    EXPECT_GT(m(j, "ips.tg_hp" + std::to_string(i) + ".stall_cycles"), 0) << "oversubscribed";
+  }
+  EXPECT_GT(m(j, "ports.ddr.port2_hp01.wait_cycles"), 0);
+  EXPECT_GT(m(j, "ports.ddr.utilisation"), 0.99);
+}
+
+TEST(Ddr, SharedDdrPortSaturatesBeforeSeparatePorts) {
+  auto a = run_json("--config " + kCfg + "ddr_bw_hp0_hp1.ini", "hp01");
+  auto b = run_json("--config " + kCfg + "ddr_bw_hp0_hp2.ini", "hp02");
+  double port_limit = 355e6 * 8 / 1e9;  // one controller port: 64 bit x DDR_2x
+  EXPECT_NEAR(m(a, "total_gbps"), port_limit, 0.02 * port_limit);
+  EXPECT_NEAR(m(b, "total_gbps"), 4.0, 0.04);  // both ports get their 2 GB/s
+  EXPECT_LT(m(a, "total_gbps"), 0.8 * m(b, "total_gbps"));
+}
+
+TEST(Sweep, OneCsvRowPerPointAndFailuresReported) {
+  std::string csv = tmp("sweep.csv");
+  Result r = run("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.total_kb=1024 --sweep "
+              "tg.hp0.rate_mbps=200,400 --sweep tg.hp0.outstanding=2,0 --jobs 2 --quiet --csv " + csv);
+  EXPECT_EQ(r.code, 1) << r.out;  // outstanding=0 points fail
+  std::ifstream in(csv);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0].rfind("tg.hp0.rate_mbps,tg.hp0.outstanding,status,", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("200,2,ok,", 0), 0u) << lines[1];
+  EXPECT_NE(lines[2].find("exit 2"), std::string::npos) << lines[2];
+  EXPECT_EQ(lines[3].rfind("400,2,ok,", 0), 0u) << lines[3];
+}
+
+TEST(Vcd, WrittenParsableAndTimingUnchanged) {
+  std::string vcd = tmp("trace.vcd");
+  std::remove(vcd.c_str());
+  std::string args = "--config " + kCfg + "ddr_bw_4hp.ini --set tg.hp0.total_kb=256 "
+                     "--set tg.hp1.total_kb=256 --set tg.hp2.total_kb=256 --set tg.hp3.total_kb=256";
+  auto plain = run_json(args, "novcd");
+  auto traced = run_json(args + " --vcd " + vcd, "vcd");
+  std::ifstream in(vcd);
+  ASSERT_TRUE(in.good());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  EXPECT_NE(s.find("$enddefinitions"), std::string::npos);
+  EXPECT_NE(s.find("busy"), std::string::npos);
+  EXPECT_NE(s.find("rd_outstanding"), std::string::npos);
+  // Value changes after the header: at least one timestamp line and one change.
+  EXPECT_NE(s.find("\n#"), std::string::npos);
+  for (int i = 0; i < 4; ++i) {
+    std::string k = "ips.tg_hp" + std::to_string(i) + ".finish_us";
+    EXPECT_EQ(m(plain, k), m(traced, k)) << k;
+  }
+  EXPECT_EQ(m(plain, "ports.ddr.busy_cycles"), m(traced, "ports.ddr.busy_cycles"));
+}
