@@ -1,0 +1,4 @@
+add_library(zvp_ip_cca_onescan STATIC cca_onescan_types.cpp cca_onescan_model.cpp
+                                      cca_onescan_core.cpp)
+target_include_directories(zvp_ip_cca_onescan PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(zvp_ip_cca_onescan PUBLIC zvp_sim)

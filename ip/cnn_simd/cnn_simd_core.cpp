@@ -1,0 +1,482 @@
+// SIMD int8 CNN accelerator core: thesis sections 5.2-5.3 (Figures 5.2, 5.5, 5.7, 5.9, 5.10).
+#include "ip/cnn_simd/cnn_simd_core.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "ip/cnn_simd/cnn_dsp.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+namespace r = cnn_simd_regs;
+
+namespace {
+[[noreturn]] void bad(const std::string& what, unsigned v, const std::string& accepted) {
+  throw std::invalid_argument("cnn_simd: " + what + " = " + std::to_string(v) + ", accepted " +
+                              accepted);
+}
+}  // namespace
+
+unsigned CnnSimdConfig::dsps() const {
+  const unsigned mult = k_max * k_max * t_m;
+  const unsigned adders = n_dmac * ((items_per_dmac(k_max) + 1) / 2);
+  return t_n * (mult + adders + 2);
+}
+
+void CnnSimdConfig::validate() const {
+  if (t_m < 2 || t_m > 32 || (t_m & 1)) bad("t_m", t_m, "even values 2..32 (stream <= 512 bit)");
+  if (t_n < 2 || t_n > 32 || (t_n & 1)) bad("t_n", t_n, "even values 2..32 (stream <= 512 bit)");
+  if (k_max < 3 || k_max > 15 || (k_max & 1) == 0) bad("k_max", k_max, "odd values 3..15");
+  if (n_dmac < 1 || n_dmac > k_max * k_max * t_m)
+    bad("n_dmac", n_dmac, "1..K_MAX*K_MAX*T_M = " + std::to_string(k_max * k_max * t_m));
+  const cnn_dsp::DspGeometry g;
+  if (items_per_dmac(k_max) > g.max_accumulations())
+    bad("n_dmac", n_dmac,
+        "values that keep K_MAX*K_MAX*T_M/N_DMAC <= " + std::to_string(g.max_accumulations()) +
+            " guarded accumulations per DMAC (u = 48)");
+  if (fs_max < k_max) bad("fs_max", fs_max, ">= k_max (FIFO depth FS-(K-1) >= 1)");
+  if (dsps() > dsp_budget)
+    bad("t_n", t_n,
+        "values whose PEs fit the device: " + std::to_string(dsps()) + " DSPs needed, " +
+            std::to_string(dsp_budget) + " available (" +
+            std::to_string(dsps() / t_n) + " per PE)");
+}
+
+void CnnLayerParams::validate(const CnnSimdConfig& c) const {
+  if (m < 1) bad("M", m, ">= 1");
+  if (n < c.t_n || n % c.t_n) bad("N", n, "multiples of T_N = " + std::to_string(c.t_n));
+  if (k < 3 || (k & 1) == 0) bad("K", k, "odd values 3.." + std::to_string(c.k_max));
+  if (k > c.k_max) bad("K", k, "odd values 3.." + std::to_string(c.k_max) + " (K_MAX)");
+  if (w < 2 || (w & 1)) bad("W", w, "even values (FS = W/2 pairs per row)");
+  if (fs() < k) bad("W", w, "W/2 >= K so that the FIFO depth FS-(K-1) is >= 1");
+  if (fs() > c.fs_max) bad("W", w, "W/2 <= FS_MAX = " + std::to_string(c.fs_max));
+  if (h < 1) bad("H", h, ">= 1");
+  if (shift > 31) bad("shift", shift, "0..31");
+  if (pool == cnn_ref::Pool::kStochastic)
+    bad("pool", static_cast<unsigned>(pool), "0 (none), 1 (max), 2 (average); stochastic pooling "
+                                             "is not modelled");
+  if (static_cast<unsigned>(pool) > 3) bad("pool", static_cast<unsigned>(pool), "0..2");
+  if (pool != cnn_ref::Pool::kNone) {
+    if (h & 1) bad("H", h, "even values when pooling");
+    if (fs() & 1) bad("W", w, "multiples of 4 when pooling (pooled rows are packed in pairs)");
+  }
+}
+
+CnnSimdCore::CnnSimdCore(const CnnSimdConfig& cfg, AxisFifo& s_axis_ifmap,
+                         AxisFifo& s_axis_kernel, AxisFifo& m_axis_ofmap)
+    : cfg_(cfg), in_(s_axis_ifmap), kin_(s_axis_kernel), out_(m_axis_ofmap), regs_("cnn_simd") {
+  cfg_.validate();
+  if (in_.width_bytes() != cfg_.t_m * 2)
+    bad("s_axis_ifmap width (bytes)", in_.width_bytes(), std::to_string(cfg_.t_m * 2) + " (T_M*2)");
+  if (kin_.width_bytes() != 8) bad("s_axis_kernel width (bytes)", kin_.width_bytes(), "8");
+  if (out_.width_bytes() != cfg_.t_n * 2)
+    bad("m_axis_ofmap width (bytes)", out_.width_bytes(), std::to_string(cfg_.t_n * 2) + " (T_N*2)");
+
+  const unsigned tm = cfg_.t_m, tn = cfg_.t_n, km = cfg_.k_max;
+  bram_.assign(static_cast<size_t>(km - 1) * cfg_.fs_max * tm, 0);
+  waddr_.assign(km - 1, 0);
+  raddr_.assign(km - 1, 0);
+  occ_.assign(km - 1, 0);
+  rows_.assign(static_cast<size_t>(km) * (km - 1) * tm, 0);
+  raux_.assign(tm, 0);
+  tmp_.assign(tm, 0);
+  kbank_.assign(static_cast<size_t>(km) * km * tm * tn, 0);
+  ypack_.assign(static_cast<size_t>(km) * km * tm, 0);
+  res_.assign(2 * tn, 0);
+  rq_.assign(2 * tn, 0);
+  pool_hold_.assign(tn, 0);
+  pool_line_.assign(static_cast<size_t>(cfg_.fs_max) * 2 * tn, 0);
+
+  regs_.add(r::kCtrl, {"CTRL", 0, r::kCtrlIrqEn | r::kCtrlStart, 0,
+                       [this](uint32_t stored, uint32_t) {
+                         if (stored & r::kCtrlStart) {
+                           start_pending_ = true;
+                           regs_.clear_bits(r::kCtrl, r::kCtrlStart);
+                         }
+                       },
+                       nullptr});
+  regs_.add(r::kStatus, {"STATUS", 0, 0, r::kStatusDone | r::kStatusErr, nullptr, nullptr});
+  regs_.add(r::kM, {"M", 8, 0xFFFF, 0, nullptr, nullptr});
+  regs_.add(r::kN, {"N", 2, 0xFFFF, 0, nullptr, nullptr});
+  regs_.add(r::kH, {"H", 16, 0xFFFF, 0, nullptr, nullptr});
+  regs_.add(r::kW, {"W", 16, 0xFFFF, 0, nullptr, nullptr});
+  regs_.add(r::kK, {"K", 3, 0xFF, 0, nullptr, nullptr});
+  regs_.add(r::kPool, {"POOL", 0, 0x3, 0, nullptr, nullptr});
+  regs_.add(r::kShift, {"SHIFT", 8, 0x1F, 0, nullptr, nullptr});
+  regs_.add(r::kMPadded, {"M_PADDED", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kSteps, {"STEPS", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kFs, {"FS", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kCycles, {"CYCLES", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kHwConfig, {"HWCONFIG", tm | tn << 8 | km << 16, 0, 0, nullptr, nullptr});
+}
+
+bool CnnSimdCore::irq() const {
+  return (regs_.get(r::kCtrl) & r::kCtrlIrqEn) &&
+         (regs_.get(r::kStatus) & (r::kStatusDone | r::kStatusErr));
+}
+
+bool CnnSimdCore::done() const { return (regs_.get(r::kStatus) & r::kStatusDone) != 0; }
+
+void CnnSimdCore::start(const CnnLayerParams& p) {
+  p.validate(cfg_);
+  regs_.write(r::kM, p.m);
+  regs_.write(r::kN, p.n);
+  regs_.write(r::kH, p.h);
+  regs_.write(r::kW, p.w);
+  regs_.write(r::kK, p.k);
+  regs_.write(r::kPool, static_cast<uint32_t>(p.pool));
+  regs_.write(r::kShift, p.shift);
+  regs_.write(r::kCtrl, regs_.get(r::kCtrl) | r::kCtrlStart);
+}
+
+void CnnSimdCore::begin_layer(uint64_t cycle) {
+  start_pending_ = false;
+  CnnLayerParams p;
+  p.m = regs_.get(r::kM);
+  p.n = regs_.get(r::kN);
+  p.h = regs_.get(r::kH);
+  p.w = regs_.get(r::kW);
+  p.k = regs_.get(r::kK);
+  p.pool = static_cast<cnn_ref::Pool>(regs_.get(r::kPool));
+  p.shift = regs_.get(r::kShift);
+  try {
+    p.validate(cfg_);
+  } catch (const std::invalid_argument&) {
+    // Firmware-facing: a bad layer is refused with ERR (+ IRQ) and nothing runs.
+    regs_.set_bits(r::kStatus, r::kStatusErr);
+    return;
+  }
+  lp_ = p;
+  fs_ = p.fs();
+  nr_ = (p.k - 1) / 2;
+  // Window Ready when the newest pair of the first window (row nr, the pair holding column
+  // 1+nr, recoupled when nr is odd) has entered the buffer: see README.
+  lead_ = nr_ * fs_ + (nr_ + 1) / 2;
+  frame_ = p.h * fs_;
+  mgs_ = p.m_padded(cfg_) / cfg_.t_m;
+  ngs_ = p.n / cfg_.t_n;
+  steps_ = mgs_ * ngs_;
+  m_valid_last_ = p.m - (mgs_ - 1) * cfg_.t_m;
+  kkt_ = p.k * p.k * cfg_.t_m;
+  kb_need_ = static_cast<unsigned>((static_cast<size_t>(kkt_) * cfg_.t_n + 7) / 8);
+  fifo_depth_ = fs_ - (p.k - 1);  // equation (16)
+  depth_ = cfg_.pipeline_depth(p.k);
+  pipe_.assign(depth_, Token{});
+  pipe_val_.assign(static_cast<size_t>(depth_) * 2 * cfg_.t_n, 0);
+  head_ = 0;
+  accmem_.assign(static_cast<size_t>(frame_) * 2 * cfg_.t_n, 0);
+  out_expected_ = static_cast<uint64_t>(ngs_) *
+                  (p.pool == cnn_ref::Pool::kNone ? frame_ : (p.h / 2) * (fs_ / 2));
+  out_count_layer_ = 0;
+  buf_step_ = 0;
+  kb_step_ = 0;
+  kb_words_ = 0;
+  reset_buffer();
+  latency_taken_ = pool_latency_taken_ = pool_seen_ = false;
+  fifo_max_occ_ = 0;
+  out_valid_ = false;
+  start_cycle_ = cycle;
+  busy_ = true;
+  regs_.set(r::kMPadded, p.m_padded(cfg_));
+  regs_.set(r::kSteps, steps_);
+  regs_.set(r::kFs, fs_);
+  uint32_t st = regs_.get(r::kStatus) | r::kStatusBusy;
+  st = p.m_padded(cfg_) != p.m ? (st | r::kStatusMPadded) : (st & ~r::kStatusMPadded);
+  regs_.set(r::kStatus, st);
+}
+
+void CnnSimdCore::reset_buffer() {
+  // Counters and address generator restart with every step; stale register contents are
+  // masked by Recognize Borders (they lie above row 0).
+  std::fill(waddr_.begin(), waddr_.end(), 0u);
+  std::fill(raddr_.begin(), raddr_.end(), 0u);
+  std::fill(occ_.begin(), occ_.end(), 0u);
+  std::fill(raux_.begin(), raux_.end(), 0);
+  in_count_ = shifted_ = win_next_ = 0;
+}
+
+void CnnSimdCore::load_kernels() {
+  if (kb_step_ >= steps_ || kb_words_ >= kb_need_) return;
+  AxisBeat b;
+  if (!kin_.try_pop(b)) return;
+  const size_t bytes = kbank_.size() < static_cast<size_t>(kkt_) * cfg_.t_n
+                           ? kbank_.size()
+                           : static_cast<size_t>(kkt_) * cfg_.t_n;
+  for (unsigned i = 0; i < 8; ++i) {
+    const size_t off = static_cast<size_t>(kb_words_) * 8 + i;
+    if (off < bytes) kbank_[off] = static_cast<int8_t>(b.data[0] >> (8 * i));
+  }
+  ++kb_words_;
+  ++kernel_words;
+}
+
+void CnnSimdCore::buffer_shift(const AxisBeat* in) {
+  const unsigned tm = cfg_.t_m, k = lp_.k, st = k - 1;
+  const bool odd = (nr_ & 1) != 0;
+  const unsigned lanes_valid =
+      (buf_step_ % mgs_ == mgs_ - 1) ? m_valid_last_ : tm;  // padded ifmaps read as zero
+  // IBuff input: split the wide beat into T_M 16-bit pairs; recouple with R_aux when nr is odd.
+  for (unsigned m = 0; m < tm; ++m) {
+    uint16_t pair = 0;
+    if (in && m < lanes_valid) {
+      const unsigned byte = 2 * m;  // lane m = bytes 2m (column 2c) and 2m+1 (column 2c+1)
+      pair = static_cast<uint16_t>(in->data[byte / 8] >> (8 * (byte % 8)));
+    }
+    if (odd) {
+      const uint16_t rec = static_cast<uint16_t>(raux_[m] | (pair & 0xFF) << 8);
+      raux_[m] = static_cast<uint8_t>(pair >> 8);
+      pair = rec;
+    }
+    tmp_[m] = pair;
+  }
+  // Rows from the oldest to the newest, so that each FIFO takes the previous row's last stage
+  // before that row shifts.
+  for (unsigned row = k - 1; row >= 1; --row) {
+    uint16_t* rr = &rows_[(static_cast<size_t>(row) * st) * tm];
+    const uint16_t* prev_last = &rows_[(static_cast<size_t>(row - 1) * st + st - 1) * tm];
+    const unsigned f = row - 1;
+    uint16_t* ram = &bram_[static_cast<size_t>(f) * cfg_.fs_max * tm];
+    std::memmove(rr + tm, rr, sizeof(uint16_t) * tm * (st - 1));
+    if (occ_[f] == fifo_depth_) {  // BRAM read port: the entry written FS-(K-1) shifts ago
+      std::memcpy(rr, ram + static_cast<size_t>(raddr_[f]) * tm, sizeof(uint16_t) * tm);
+      raddr_[f] = raddr_[f] + 1 == fifo_depth_ ? 0 : raddr_[f] + 1;
+      --occ_[f];
+    } else {
+      std::memset(rr, 0, sizeof(uint16_t) * tm);
+    }
+    std::memcpy(ram + static_cast<size_t>(waddr_[f]) * tm, prev_last, sizeof(uint16_t) * tm);
+    waddr_[f] = waddr_[f] + 1 == fifo_depth_ ? 0 : waddr_[f] + 1;
+    ++occ_[f];
+    if (occ_[f] > fifo_max_occ_) fifo_max_occ_ = occ_[f];
+  }
+  uint16_t* r0 = &rows_[0];
+  std::memmove(r0 + tm, r0, sizeof(uint16_t) * tm * (st - 1));
+  std::memcpy(r0, tmp_.data(), sizeof(uint16_t) * tm);
+  ++shifted_;
+}
+
+void CnnSimdCore::compute_window(int32_t* res) {
+  const unsigned tm = cfg_.t_m, tn = cfg_.t_n, k = lp_.k, st = k - 1;
+  const int q = static_cast<int>(win_next_);
+  const int rc = q / static_cast<int>(fs_), cc = q % static_cast<int>(fs_);
+  const int nr = static_cast<int>(nr_), h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  // Generate Out Stream + SEPARATE: K x (K+1) values per ifmap from the register taps, masked
+  // by Recognize Borders, re-arranged as K*K packed b-bit operands (Figure 5.6).
+  uint8_t v[16];  // K+1 values of one window row of one ifmap
+  for (unsigned s = 0; s < k; ++s) {
+    const unsigned row = k - 1 - s;  // register row 0 holds the newest (bottom) window row
+    const int ir = rc + static_cast<int>(s) - nr;
+    const bool row_ok = ir >= 0 && ir < h;
+    for (unsigned m = 0; m < tm; ++m) {
+      for (unsigned j = 0; j <= nr_; ++j) {
+        const unsigned stage = nr_ - j;
+        const uint16_t pr = rows_[(static_cast<size_t>(row) * st + stage) * tm + m];
+        for (unsigned half = 0; half < 2; ++half) {
+          const int col = 2 * cc - nr + static_cast<int>(2 * j + half);
+          const bool ok = row_ok && col >= 0 && col < w;
+          v[2 * j + half] = ok ? static_cast<uint8_t>(pr >> (8 * half)) : 0;
+        }
+      }
+      for (unsigned t = 0; t < k; ++t)
+        ypack_[(s * k + t) * tm + m] = cnn_dsp::pack_y(v[t], v[t + 1]);
+    }
+  }
+  // T_N PEs; each DMAC sums its share of guarded products in a TWO24 chain, the DMAC lanes are
+  // then sign-extended to 32 bit and added.
+  const unsigned per = cfg_.items_per_dmac(k);
+  for (unsigned n = 0; n < tn; ++n) {
+    const int8_t* c = &kbank_[static_cast<size_t>(n) * kkt_];
+    int32_t hi = 0, lo = 0;
+    for (unsigned d0 = 0; d0 < kkt_; d0 += per) {
+      const unsigned d1 = std::min(d0 + per, kkt_);
+      uint64_t acc = 0;
+      for (unsigned i = d0; i < d1; ++i)
+        acc = cnn_dsp::simd_add(acc, cnn_dsp::dsp48_guarded_product(ypack_[i], c[i]));
+      hi += cnn_dsp::lane_hi(acc);
+      lo += cnn_dsp::lane_lo(acc);
+    }
+    res[2 * n] = hi;      // column 2c
+    res[2 * n + 1] = lo;  // column 2c+1
+  }
+  dsp_macs += static_cast<uint64_t>(kkt_) * tn;
+}
+
+void CnnSimdCore::output_value(const uint8_t* pairs, unsigned q, unsigned ng, uint64_t cycle) {
+  const unsigned tn = cfg_.t_n;
+  auto put = [&](unsigned nl, uint8_t a, uint8_t b) {
+    // ofmap nl of the group: word nl/2, half nl%2 (Figure 5.3)
+    const unsigned byte = 4 * (nl / 2) + 2 * (nl % 2);
+    for (unsigned i = 0; i < 2; ++i) {
+      const unsigned bi = byte + i;
+      out_reg_.data[bi / 8] |= uint64_t{i ? b : a} << (8 * (bi % 8));
+    }
+  };
+  if (lp_.pool == cnn_ref::Pool::kNone) {
+    out_reg_ = AxisBeat{};
+    out_reg_.keep = tn * 2 >= 64 ? ~0ull : (1ull << (tn * 2)) - 1;
+    for (unsigned nl = 0; nl < tn; ++nl) put(nl, pairs[2 * nl], pairs[2 * nl + 1]);
+    out_reg_.last = (q + 1 == frame_);
+    out_reg_.user = q == 0 ? 1u : 0u;
+    out_reg_.dest = static_cast<uint8_t>(ng);
+    out_valid_ = true;
+    return;
+  }
+  // Pooling (Figure 5.10): even rows wait in the FS-deep line, odd rows meet them.
+  const unsigned rr = q / fs_, c = q % fs_;
+  uint8_t* line = &pool_line_[static_cast<size_t>(c) * 2 * tn];
+  if (!pool_seen_) {
+    pool_seen_ = true;
+    pool_first_in_ = cycle;
+  }
+  if ((rr & 1) == 0) {
+    std::memcpy(line, pairs, 2 * tn);
+    return;
+  }
+  if (!pool_latency_taken_) {
+    pool_latency_taken_ = true;
+    pool_latency_ = cycle + 1 - pool_first_in_;  // the pooled value is registered
+  }
+  uint8_t pooled[32];
+  for (unsigned nl = 0; nl < tn; ++nl) {
+    const int a = line[2 * nl], b = line[2 * nl + 1], e = pairs[2 * nl], f = pairs[2 * nl + 1];
+    pooled[nl] = static_cast<uint8_t>(lp_.pool == cnn_ref::Pool::kMax
+                                          ? std::max(std::max(a, b), std::max(e, f))
+                                          : (a + b + e + f) >> 2);
+  }
+  if ((c & 1) == 0) {
+    std::memcpy(pool_hold_.data(), pooled, tn);
+    return;
+  }
+  out_reg_ = AxisBeat{};
+  out_reg_.keep = tn * 2 >= 64 ? ~0ull : (1ull << (tn * 2)) - 1;
+  for (unsigned nl = 0; nl < tn; ++nl) put(nl, pool_hold_[nl], pooled[nl]);
+  out_reg_.last = (q + 1 == frame_);
+  out_reg_.user = (rr == 1 && c == 1) ? 1u : 0u;
+  out_reg_.dest = static_cast<uint8_t>(ng);
+  out_valid_ = true;
+}
+
+void CnnSimdCore::emit_token(const int32_t* res, unsigned q, unsigned mg, unsigned ng,
+                             uint64_t cycle) {
+  // Accumulate: the local memory holds the partial sums of the ofmap group across the M/T_M
+  // steps; the last step sends them through ReLU & Quantization (Figure 5.9).
+  const unsigned n2 = 2 * cfg_.t_n;
+  int32_t* mem = &accmem_[static_cast<size_t>(q) * n2];
+  if (mg == 0) {
+    std::memcpy(mem, res, sizeof(int32_t) * n2);
+  } else {
+    for (unsigned i = 0; i < n2; ++i)
+      mem[i] = static_cast<int32_t>(static_cast<uint32_t>(mem[i]) + static_cast<uint32_t>(res[i]));
+  }
+  if (mg + 1 < mgs_) return;
+  for (unsigned i = 0; i < n2; ++i) rq_[i] = cnn_ref::relu_quant(mem[i], lp_.shift);
+  output_value(rq_.data(), q, ng, cycle);
+}
+
+void CnnSimdCore::advance(uint64_t cycle) {
+  const unsigned n2 = 2 * cfg_.t_n;
+  // Pipeline exit (Accumulate -> R&Q -> Pooling -> output register).
+  Token& tail = pipe_[head_];
+  int32_t* tail_val = &pipe_val_[static_cast<size_t>(head_) * n2];
+  if (tail.valid) {
+    emit_token(tail_val, tail.q, tail.mg, tail.ng, cycle);
+    tail.valid = false;
+  }
+  // SIMD Buffer: Window Ready when the newest pair of window win_next_ is in the registers.
+  bool hold = false;
+  if (buf_step_ < steps_) {
+    const bool ready = win_next_ < frame_ && shifted_ > win_next_ + lead_;
+    if (ready && !latency_taken_ && buf_step_ == 0 && win_next_ == 0) {
+      latency_taken_ = true;
+      buffer_latency_ = cycle - first_in_cycle_;
+    }
+    if (ready) {
+      if (kb_step_ == buf_step_ && kb_words_ >= kb_need_) {
+        compute_window(tail_val);
+        tail.valid = true;
+        tail.q = win_next_;
+        tail.mg = buf_step_ % mgs_;
+        tail.ng = buf_step_ / mgs_;
+        ++windows;
+        ++win_next_;
+      } else {
+        hold = true;  // Store Kernels not complete: the buffer keeps its window
+        ++kernel_wait_cycles;
+      }
+    }
+    if (!hold) {
+      if (win_next_ == frame_) {
+        // Last window of the step issued: the kernel bank is free for the next step.
+        ++steps_done;
+        ++buf_step_;
+        kb_step_ = buf_step_;
+        kb_words_ = 0;
+        reset_buffer();
+      } else if (in_count_ < frame_) {
+        AxisBeat b;
+        if (in_.try_pop(b)) {
+          if (buf_step_ == 0 && in_count_ == 0) first_in_cycle_ = cycle;
+          buffer_shift(&b);
+          ++in_count_;
+          ++in_beats;
+        } else {
+          ++in_starve_cycles;
+        }
+      } else if (shifted_ < frame_ + lead_) {
+        buffer_shift(nullptr);  // bottom padding rows: nothing enters, the borders mask it
+      }
+    }
+  }
+  head_ = head_ + 1 == depth_ ? 0 : head_ + 1;
+}
+
+void CnnSimdCore::tick(uint64_t cycle) {
+  if (!busy_) {
+    if (start_pending_) begin_layer(cycle);
+    if (!busy_) return;
+  }
+  ++busy_cycles;
+  load_kernels();  // Store Kernels has its own port; it is not behind the data path enable
+  if (out_valid_) {
+    if (!out_.try_push(out_reg_)) {
+      ++out_stall_cycles;  // clock enable low: the whole data path holds
+      return;
+    }
+    out_valid_ = false;
+    ++out_beats;
+    ++out_count_layer_;
+  }
+  if (out_count_layer_ == out_expected_) {
+    busy_ = false;
+    ++layers_done;
+    regs_.set(r::kCycles, static_cast<uint32_t>(cycle + 1 - start_cycle_));
+    regs_.set(r::kStatus, (regs_.get(r::kStatus) & ~r::kStatusBusy) | r::kStatusDone);
+    return;
+  }
+  advance(cycle);
+}
+
+void CnnSimdCore::register_stats(StatsRegistry& reg, const std::string& p) const {
+  reg.counter(p + ".busy_cycles", &busy_cycles, "cycles", "cycles with a layer running");
+  reg.counter(p + ".in_beats", &in_beats, "beats", "ifmap beats (T_M pairs) accepted");
+  reg.counter(p + ".kernel_words", &kernel_words, "words", "64-bit kernel words loaded");
+  reg.counter(p + ".out_beats", &out_beats, "beats", "ofmap beats (T_N pairs) sent");
+  reg.counter(p + ".windows", &windows, "windows", "T_M window pairs sent to the SIMD CE");
+  reg.counter(p + ".dsp_macs", &dsp_macs, "ops", "packed DSP operations (two MACs each)");
+  reg.counter(p + ".out_stall_cycles", &out_stall_cycles, "cycles",
+              "cycles the data path was frozen by a full output stream");
+  reg.counter(p + ".in_starve_cycles", &in_starve_cycles, "cycles",
+              "cycles the SIMD buffer waited for an ifmap beat");
+  reg.counter(p + ".kernel_wait_cycles", &kernel_wait_cycles, "cycles",
+              "cycles Window Ready waited for Store Kernels");
+  reg.counter(p + ".steps", &steps_done, "steps", "computational steps (M/T_M x N/T_N)");
+  reg.counter(p + ".layers", &layers_done, "layers", "layers completed");
+  reg.counter(p + ".buffer_latency", &buffer_latency_, "cycles",
+              "first ifmap beat to Window Ready (equation 17 for K = 3)");
+  reg.counter(p + ".fifo_max_occupancy", &fifo_max_occ_, "pairs",
+              "highest BRAM FIFO occupancy (equation 16)");
+}
+
+}  // namespace zvp

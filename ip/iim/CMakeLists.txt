@@ -1,0 +1,3 @@
+add_library(zvp_ip_iim STATIC iim_core.cpp iim_sw.cpp)
+target_link_libraries(zvp_ip_iim PUBLIC zvp_sim)
+target_include_directories(zvp_ip_iim PUBLIC ${CMAKE_SOURCE_DIR})
