@@ -1,0 +1,2 @@
+add_library(zvp_ip_axi_cdma STATIC axi_cdma_core.cpp)
+target_link_libraries(zvp_ip_axi_cdma PUBLIC zvp_ip_axi_dma zvp_sim)

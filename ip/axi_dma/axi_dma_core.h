@@ -1,0 +1,96 @@
+// AXI DMA (PG021) in Direct Register Mode: an MM2S channel (memory -> AXI4-Stream) and an S2MM
+// channel (AXI4-Stream -> memory), each with its DMACR/DMASR/address/LENGTH registers, run/stop
+// and soft-reset state machine, interrupt output and an AXI DataMover (axi_datamover.h).
+// Used by every thesis system to move frames between DDR and the accelerators.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "ip/axi_dma/axi_datamover.h"
+#include "ip/axi_dma/axi_dma_regs.h"
+#include "platform/sim/axis.h"
+#include "platform/sim/bus_if.h"
+#include "platform/sim/cycle_engine.h"
+#include "platform/sim/reg_bank.h"
+
+namespace zvp {
+
+class StatsRegistry;
+
+struct AxiDmaConfig {
+  unsigned mm_width_bits = 64;       // memory-map data width: 32, 64, 128, ... 1024
+  unsigned mm2s_stream_bits = 64;    // MM2S TDATA width: 8 .. 512, <= memory-map width
+  unsigned s2mm_stream_bits = 64;    // S2MM TDATA width: 8 .. 512, <= memory-map width
+  unsigned max_burst_beats = 16;     // 2 .. 256 (16 for the AXI3 HP ports)
+  unsigned length_width_bits = 14;   // Buffer Length Register Width: 8 .. 26
+  unsigned addr_width_bits = 32;     // 32 .. 64; > 32 adds the *_MSB registers
+  unsigned max_outstanding = 4;      // bursts in flight per channel: 1 .. 64
+  unsigned fifo_bytes = 1024;        // data FIFO per channel (>= one burst)
+  bool dre = false;                  // Data Realignment Engine: byte-aligned addresses
+  bool include_mm2s = true;
+  bool include_s2mm = true;
+  void validate() const;
+};
+
+class AxiDmaCore final : public Tickable {
+ public:
+  // Either bus may be the same object; the streams may be nullptr for an excluded channel.
+  AxiDmaCore(const AxiDmaConfig& cfg, BusMasterIf* m_axi_mm2s, BusMasterIf* m_axi_s2mm,
+             AxisFifo* m_axis_mm2s, AxisFifo* s_axis_s2mm);
+
+  RegBank& regs() { return regs_; }
+  const AxiDmaConfig& config() const { return cfg_; }
+
+  void tick(uint64_t cycle) override;
+  bool idle() const override;
+
+  bool mm2s_introut() const { return introut(mm2s_); }
+  bool s2mm_introut() const { return introut(s2mm_); }
+  bool irq() const { return mm2s_introut() || s2mm_introut(); }
+
+  bool mm2s_busy() const { return mm2s_.busy || mm2s_.start_pending; }
+  bool s2mm_busy() const { return s2mm_.busy || s2mm_.start_pending; }
+
+  const Mm2sMover& mm2s_mover() const { return mm2s_mover_; }
+  const S2mmMover& s2mm_mover() const { return s2mm_mover_; }
+
+  // Statistics (the movers add bursts, bus waits and stream stalls).
+  uint64_t mm2s_transfers = 0, s2mm_transfers = 0;
+  uint64_t mm2s_busy_cycles = 0, s2mm_busy_cycles = 0;
+  uint64_t errors = 0;
+  uint64_t mm2s_last_done_cycle = 0, s2mm_last_done_cycle = 0;
+
+  void register_stats(StatsRegistry& reg, const std::string& prefix) const;
+
+ private:
+  enum class State { Halted, Running, Stopping };
+  struct Chan {
+    uint32_t cr, sr, addr, addr_msb, len;  // register offsets
+    State st = State::Halted;
+    bool start_pending = false;
+    bool busy = false;
+    bool present = true;
+  };
+  void build_regs();
+  void on_cr_write(Chan& c, uint32_t stored);
+  void on_len_write(Chan& c, uint32_t stored);
+  void raise_error(Chan& c, uint32_t err_bit);
+  void step_mm2s(uint64_t cycle);
+  void step_s2mm(uint64_t cycle);
+  void finish_stop(Chan& c, bool quiet);
+  bool introut(const Chan& c) const;
+  uint64_t address(const Chan& c) const;
+  void do_reset();
+
+  AxiDmaConfig cfg_;
+  BusMasterIf* bus_mm2s_;
+  BusMasterIf* bus_s2mm_;
+  RegBank regs_{"axi_dma"};
+  Chan mm2s_, s2mm_;
+  Mm2sMover mm2s_mover_;
+  S2mmMover s2mm_mover_;
+  uint64_t mm2s_seen_ = 0;
+  bool reset_pending_ = false;
+};
+
+}  // namespace zvp

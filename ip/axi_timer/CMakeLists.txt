@@ -1,0 +1,2 @@
+add_library(zvp_ip_axi_timer STATIC axi_timer_core.cpp)
+target_link_libraries(zvp_ip_axi_timer PUBLIC zvp_sim)

@@ -1,0 +1,2 @@
+add_library(zvp_ip_axi_vdma STATIC axi_vdma_core.cpp)
+target_link_libraries(zvp_ip_axi_vdma PUBLIC zvp_ip_axi_dma zvp_sim)

@@ -1,0 +1,3 @@
+add_library(zvp_ip_cca_2dtable STATIC cca_2dtable_core.cpp)
+target_link_libraries(zvp_ip_cca_2dtable PUBLIC zvp_sim)
+target_include_directories(zvp_ip_cca_2dtable PUBLIC ${CMAKE_SOURCE_DIR})

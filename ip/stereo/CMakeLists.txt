@@ -1,0 +1,3 @@
+# Stereo disparity accelerator of thesis chapter 3: golden algorithm + cycle-stepped core.
+add_library(zvp_ip_stereo STATIC stereo_algo.cpp stereo_core.cpp)
+target_link_libraries(zvp_ip_stereo PUBLIC zvp_sim)

@@ -1,0 +1,256 @@
+// Reference model of the stereo algorithm of thesis section 3.2 (equations 4-6) with the
+// arithmetic of Figures 3.9, 3.12 and 3.13. Straightforward on purpose: it is the golden model.
+#include "ip/stereo/stereo_algo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace zvp {
+
+namespace {
+
+void check_window(const char* name, unsigned v) {
+  if (v < 3 || v > 15 || v % 2 == 0)
+    throw std::invalid_argument(std::string("stereo: ") + name + " = " + std::to_string(v) +
+                                ", accepted odd values 3..15");
+}
+
+// Region index of the additional vector, in the order of the example of Figure 3.4:
+// NW, NE, CC (central column), CR (central row), SW, SE. dy < 0 is north (rows above).
+int region_of(int dy, int dx) {
+  if (dx == 0) return 2;
+  if (dy == 0) return 3;
+  if (dy < 0) return dx < 0 ? 0 : 1;
+  return dx < 0 ? 4 : 5;
+}
+
+}  // namespace
+
+void StereoParams::validate() const {
+  check_window("wt", wt);
+  check_window("w", w);
+  if (dmax > 255)
+    throw std::invalid_argument("stereo: dmax = " + std::to_string(dmax) +
+                                ", accepted 0..255 (8-bit disparity output)");
+  if (dmin > dmax)
+    throw std::invalid_argument("stereo: dmin = " + std::to_string(dmin) +
+                                ", accepted 0..dmax (dmax = " + std::to_string(dmax) + ")");
+  if (diss_int_bits > 40)
+    throw std::invalid_argument("stereo: diss_int_bits = " + std::to_string(diss_int_bits) +
+                                ", accepted 0 (worst case) or 1..40");
+  if (diss_frac_bits > 11)
+    throw std::invalid_argument("stereo: diss_frac_bits = " + std::to_string(diss_frac_bits) +
+                                ", accepted 0..11");
+}
+
+unsigned StereoParams::int_bits() const {
+  if (diss_int_bits != 0) return diss_int_bits;
+  // num = sum over W*W positions of w(P,R) * w(Q,C) * MC with both weights <= 16.
+  const uint64_t max_num = 256ull * w * w * max_mc();
+  unsigned bits = 0;
+  while ((max_num >> bits) != 0) ++bits;
+  return bits;
+}
+
+unsigned stereo_weight(unsigned abs_diff) {
+  const unsigned q = (abs_diff & 0xFFu) >> 2;  // diff_n = deltac >> 2, 6 bits
+  if (q >= 16) return 0;
+  if (q >= 12) return 1;
+  if (q >= 8) return 2;
+  if (q >= 4) return 4;
+  if (q >= 2) return 8;
+  if (q == 1) return 12;
+  return 16;
+}
+
+// The C model of ap_fixed (ap_fixed_base.h) converts both integers to ap_ufixed<I+F, I>
+// (raw value x << F, wrapped to I integer bits), divides the dividend shifted by the divisor's F
+// fractional bits by the divisor with a truncating integer division, and types the quotient with
+// the dividend's F fractional bits. Assigning it to ap_ufixed<I+F, I, AP_RND> therefore needs
+// no quantisation: the quotient is floor(num * 2^F / den) and AP_RND has nothing to round.
+uint64_t stereo_ufixed_div(uint64_t num, uint64_t den, unsigned int_bits, unsigned frac_bits) {
+  const unsigned width = int_bits + frac_bits;
+  const uint64_t mask = width >= 64 ? ~0ull : (1ull << width) - 1;
+  const uint64_t v_num = (num << frac_bits) & mask;
+  const uint64_t v_den = (den << frac_bits) & mask;
+  if (v_den == 0) return mask;  // cannot happen: the central weights make den >= 256
+  const uint64_t quotient = (v_num << frac_bits) / v_den;
+  return quotient & mask;
+}
+
+std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right, unsigned width,
+                                      unsigned height, const StereoParams& p) {
+  p.validate();
+  const long m = width;
+  const long n_pix = static_cast<long>(width) * height;
+  const int st = static_cast<int>(p.st());
+  const int s = static_cast<int>(p.s());
+  const int wt = static_cast<int>(p.wt);
+  const int dmin = static_cast<int>(p.dmin);
+  const int dr = static_cast<int>(p.dr());
+  const int vec_len = wt * wt + 6;
+
+  // Raster-stream pixel access with zero outside the frame.
+  auto pix = [&](const uint8_t* img, long k) -> int { return (k < 0 || k >= n_pix) ? 0 : img[k]; };
+
+  // Transformation (4a)/(4b) and the additional vector, for every pixel of both images.
+  std::vector<int> vec_l(n_pix * vec_len), vec_r(n_pix * vec_len);
+  for (int side = 0; side < 2; ++side) {
+    const uint8_t* img = side == 0 ? left : right;
+    std::vector<int>& out = side == 0 ? vec_l : vec_r;
+    for (long k = 0; k < n_pix; ++k) {
+      int* e = &out[k * vec_len];
+      const int centre = img[k];
+      for (int dy = -st; dy <= st; ++dy) {
+        for (int dx = -st; dx <= st; ++dx) {
+          const int q = pix(img, k + dy * m + dx);
+          const int diff = q - centre;
+          const int sign = diff >= 0 ? 1 : -1;
+          e[wt * (st - dy) + (st - dx)] = sign * static_cast<int>(stereo_weight(std::abs(diff)));
+          if ((dy != 0 || dx != 0) && q >= centre) ++e[wt * wt + region_of(dy, dx)];
+        }
+      }
+    }
+  }
+  static const std::vector<int> zero_vec(32 * 32, 0);
+  auto vec = [&](const std::vector<int>& v, long k) -> const int* {
+    return (k < 0 || k >= n_pix) ? zero_vec.data() : &v[k * vec_len];
+  };
+
+  // Matching cost (5) for every position an aggregation window can touch.
+  const long c_w = s * m + s;
+  const long q_lo = -c_w;
+  const long q_count = n_pix + 2 * c_w;
+  std::vector<uint32_t> mc(q_count * dr);
+  for (long qi = 0; qi < q_count; ++qi) {
+    const long q = q_lo + qi;
+    const int* a = vec(vec_l, q);
+    for (int dd = 0; dd < dr; ++dd) {
+      const int* b = vec(vec_r, q - (dmin + dd));
+      uint32_t sum = 0;
+      for (int i = 0; i < vec_len; ++i) sum += static_cast<uint32_t>(std::abs(a[i] - b[i]));
+      mc[qi * dr + dd] = sum;
+    }
+  }
+
+  // Weighted aggregation (the dissimilarity of Figure 3.12) and winner-take-all (Figure 3.13).
+  // Zero-padded copies of both streams and a weight table keep the loop free of range checks.
+  const long pad = c_w + p.dmax + 1;
+  std::vector<int> pad_l(n_pix + 2 * pad, 0), pad_r(n_pix + 2 * pad, 0);
+  for (long k = 0; k < n_pix; ++k) {
+    pad_l[pad + k] = left[k];
+    pad_r[pad + k] = right[k];
+  }
+  unsigned weight[256];
+  for (unsigned a = 0; a < 256; ++a) weight[a] = stereo_weight(a);
+  const unsigned int_bits = p.int_bits();
+  std::vector<uint8_t> disp(n_pix);
+  for (long j = 0; j < n_pix; ++j) {
+    uint64_t best = 0;
+    int best_dd = 0;
+    for (int dd = 0; dd < dr; ++dd) {
+      const int d = dmin + dd;
+      const int centre_ref = pad_l[pad + j];
+      const int centre_cand = pad_r[pad + j - d];
+      uint64_t num = 0, den = 0;
+      for (int dy = -s; dy <= s; ++dy) {
+        for (int dx = -s; dx <= s; ++dx) {
+          const long q = j + dy * m + dx;
+          const unsigned w_ref = weight[std::abs(pad_l[pad + q] - centre_ref)];
+          const unsigned w_cand = weight[std::abs(pad_r[pad + q - d] - centre_cand)];
+          num += static_cast<uint64_t>(w_ref) * w_cand * mc[(q - q_lo) * dr + dd];
+          den += static_cast<uint64_t>(w_ref) * w_cand;
+        }
+      }
+      const uint64_t diss = stereo_ufixed_div(num, den, int_bits, p.diss_frac_bits);
+      if (dd == 0 || diss < best) {
+        best = diss;
+        best_dd = dd;
+      }
+    }
+    disp[j] = static_cast<uint8_t>(dmin + best_dd);
+  }
+  return disp;
+}
+
+void stereo_uniqueness_check(std::vector<uint8_t>& disp, unsigned width, unsigned height,
+                             uint8_t invalid) {
+  std::vector<unsigned> hits(width);
+  for (unsigned r = 0; r < height; ++r) {
+    uint8_t* row = &disp[static_cast<size_t>(r) * width];
+    std::fill(hits.begin(), hits.end(), 0u);
+    for (unsigned c = 0; c < width; ++c)
+      if (row[c] != invalid && row[c] <= c) ++hits[c - row[c]];
+    for (unsigned c = 0; c < width; ++c)
+      if (row[c] != invalid && row[c] <= c && hits[c - row[c]] > 1) row[c] = invalid;
+  }
+}
+
+void stereo_fill_holes(std::vector<uint8_t>& disp, unsigned width, unsigned height,
+                       uint8_t invalid) {
+  for (unsigned r = 0; r < height; ++r) {
+    uint8_t* row = &disp[static_cast<size_t>(r) * width];
+    const std::vector<uint8_t> src(row, row + width);
+    for (unsigned c = 0; c < width; ++c) {
+      if (src[c] != invalid) continue;
+      int before = -1, after = -1;
+      for (int k = static_cast<int>(c) - 1; k >= 0; --k)
+        if (src[k] != invalid) {
+          before = src[k];
+          break;
+        }
+      for (unsigned k = c + 1; k < width; ++k)
+        if (src[k] != invalid) {
+          after = src[k];
+          break;
+        }
+      const int v = std::max(before, after);
+      row[c] = static_cast<uint8_t>(v < 0 ? 0 : v);
+    }
+  }
+}
+
+std::vector<uint8_t> stereo_median5x5(const std::vector<uint8_t>& img, unsigned width,
+                                      unsigned height) {
+  std::vector<uint8_t> out(img.size());
+  uint8_t v[25];
+  for (int r = 0; r < static_cast<int>(height); ++r) {
+    for (int c = 0; c < static_cast<int>(width); ++c) {
+      int k = 0;
+      for (int dy = -2; dy <= 2; ++dy) {
+        const int rr = std::clamp(r + dy, 0, static_cast<int>(height) - 1);
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int cc = std::clamp(c + dx, 0, static_cast<int>(width) - 1);
+          v[k++] = img[static_cast<size_t>(rr) * width + cc];
+        }
+      }
+      std::nth_element(v, v + 12, v + 25);
+      out[static_cast<size_t>(r) * width + c] = v[12];
+    }
+  }
+  return out;
+}
+
+std::vector<uint8_t> stereo_refine(const std::vector<uint8_t>& disp, unsigned width,
+                                   unsigned height) {
+  std::vector<uint8_t> d = disp;
+  stereo_uniqueness_check(d, width, height);
+  stereo_fill_holes(d, width, height);
+  return stereo_median5x5(d, width, height);
+}
+
+double stereo_bad_pixel_percent(const std::vector<uint8_t>& disp, const std::vector<uint8_t>& gt,
+                                const std::vector<uint8_t>& mask, double gt_scale,
+                                double threshold) {
+  size_t total = 0, bad = 0;
+  for (size_t i = 0; i < disp.size(); ++i) {
+    if (mask[i] != 255 || gt[i] == 0) continue;
+    ++total;
+    if (std::fabs(disp[i] - gt[i] / gt_scale) > threshold) ++bad;
+  }
+  return total ? 100.0 * static_cast<double>(bad) / static_cast<double>(total) : 0.0;
+}
+
+}  // namespace zvp

@@ -1,0 +1,495 @@
+// Disparity computation block of thesis section 3.3.1, Figures 3.6-3.13, cycle by cycle.
+//
+// The HLS main loop (Figure 3.7) runs n*m + latency iterations with II = h = dr / Pl. The model
+// gives every iteration exactly h cycles (its body is h one-cycle stages), so a frame without
+// stalls takes (n*m + latency) * h cycles from its first cycle to the push of its last beat:
+//   cycle 0 of iteration i  - read one left and one right pixel (i < n*m; both streams at once,
+//                             as an HLS pipeline stage with two blocking reads), shift them into
+//                             the Image Buffers, transform the two WT x WT windows, shift the
+//                             vectors into the MC buffers and the window centres into the
+//                             Buffers for weights (Figure 3.6); from i = n*m on, zeros enter;
+//   cycle k (0..h-1)        - Window Selection of partition k (Figure 3.10), Compute
+//                             Dissimilarity of its Pl levels (Figure 3.12), SelectMin and the
+//                             running minimum of Figure 3.13;
+//   cycle h-1               - for i >= latency, write the disparity of pixel i - latency.
+// A missing input beat holds the loop in cycle 0 (starve), a full m_axis holds it in cycle h-1
+// (stall); nothing else moves, as in a stalled HLS pipeline.
+//
+// latency = m*sT + sT + m*s + s iterations: the Image Buffer centre lags the newest pixel by
+// m*sT + sT positions and the aggregation-window centre lags the newest vector by m*s + s. The
+// right-channel buffers are W + dmax columns wide so that the dr candidate windows of a pixel
+// (columns dmin..dmax to its left) are already inside them: they add no latency.
+//
+// Borders (the same as stereo_algo): no border logic. Windows slide over the raster stream, so
+// they wrap from one row into the next; before the frame the buffers hold their reset value
+// (0) and after the last pixel zeros are shifted in. The Transformation output of a centre
+// outside the frame is the zero vector (its valid bit is low).
+//
+// Simulation shortcut (results and timing unchanged): the matching cost (5) of a left vector
+// against its dr candidates is computed once, when the vector enters the left MC buffer (its
+// candidates are then in row 0 of the right MC buffer), and carried with it through the buffer;
+// the hardware recomputes the same values from the same two buffered vectors in every one of
+// the W*W windows that use them.
+#include "ip/stereo/stereo_core.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+namespace {
+
+// Figure 3.9(a) as bit tests on diff_n = |diff| >> 2 (6 bits); the diff_n = 0 branch, absent
+// from the printed listing, is the 16 of equation (4a).
+unsigned fig39_magnitude(unsigned abs_diff) {
+  const unsigned diff_n = (abs_diff >> 2) & 0x3Fu;
+  if ((diff_n & 0x10u) || (diff_n & 0x20u)) return 0;
+  if ((diff_n & 0x08u) && (diff_n & 0x04u)) return 1;
+  if (diff_n & 0x08u) return 1u << 1;
+  if (diff_n & 0x04u) return 1u << 2;
+  if (diff_n & 0x02u) return 1u << 3;
+  if (diff_n & 0x01u) return (1u << 4) - (1u << 2);
+  return 1u << 4;
+}
+
+inline unsigned sad(const uint8_t* a, const uint8_t* b, unsigned n) {
+  unsigned sum = 0;
+  for (unsigned i = 0; i < n; ++i) sum += static_cast<unsigned>(std::abs(int(a[i]) - int(b[i])));
+  return sum;
+}
+
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("stereo: " + what); }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Config
+
+uint64_t StereoCoreConfig::latency_for(unsigned m) const {
+  const uint64_t st = (wt - 1) / 2, s = (w - 1) / 2;
+  return m * st + st + m * s + s;
+}
+
+StereoParams StereoCoreConfig::algo() const {
+  StereoParams p;
+  p.wt = wt;
+  p.w = w;
+  p.dmin = dmin;
+  p.dmax = dmax;
+  p.diss_int_bits = diss_int_bits;
+  p.diss_frac_bits = diss_frac_bits;
+  return p;
+}
+
+void StereoCoreConfig::validate() const {
+  algo().validate();
+  if (pl == 0) bad("pl = 0, accepted a divisor of dr = " + std::to_string(dr()));
+  if (dr() % pl != 0)
+    bad("pl = " + std::to_string(pl) + " does not divide dr = dmax - dmin + 1 = " +
+        std::to_string(dr()) + ", accepted divisors of dr");
+  const unsigned min_width = std::max(wt, w + dmax) + 1;
+  if (width < min_width)
+    bad("width = " + std::to_string(width) + ", accepted " + std::to_string(min_width) +
+        "..8192 (a row must be longer than WT and than W + dmax)");
+  if (width > 8192) bad("width = " + std::to_string(width) + ", accepted up to 8192");
+  const unsigned min_height = std::max(wt, w);
+  if (height < min_height)
+    bad("height = " + std::to_string(height) + ", accepted >= " + std::to_string(min_height) +
+        " (the windows must fit in the frame)");
+  if (max_width != 0 && (max_width < width || max_width > 8192))
+    bad("max_width = " + std::to_string(max_width) + ", accepted 0 or width (" +
+        std::to_string(width) + ")..8192");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Window buffer of Figure 3.8
+
+void StereoWindowBuffer::configure(unsigned rows, unsigned cols, unsigned elem_bytes,
+                                   unsigned max_row_period) {
+  rows_ = rows;
+  cols_ = cols;
+  elem_ = elem_bytes;
+  line_.assign(static_cast<size_t>(max_row_period - cols) * (rows - 1) * elem_, 0);
+  regs_.assign(static_cast<size_t>(rows) * 2 * cols * elem_, 0);
+  word_.assign(static_cast<size_t>(rows - 1) * elem_, 0);
+}
+
+void StereoWindowBuffer::start(unsigned row_period, const uint8_t* fill) {
+  line_len_ = row_period - cols_;
+  for (size_t i = 0; i < line_.size(); i += elem_) std::memcpy(&line_[i], fill, elem_);
+  for (size_t i = 0; i < regs_.size(); i += elem_) std::memcpy(&regs_[i], fill, elem_);
+  head_ = 0;
+  // Figure 3.8 starts rd_ptr one word behind wr_ptr, which with m - WT words would put rows
+  // m - 1 pixels apart; here the read port reads the word the write port replaces in the same
+  // cycle (read-first BRAM), so every word spends exactly m - cols iterations in the buffer.
+  wr_ptr_ = 0;
+  rd_ptr_ = 0;
+}
+
+void StereoWindowBuffer::push(const uint8_t* elem) {
+  const size_t word_bytes = static_cast<size_t>(rows_ - 1) * elem_;
+  uint8_t* word = &line_[static_cast<size_t>(wr_ptr_) * word_bytes];
+  // Unpack the oldest word (it feeds column 0 of rows 1..rows-1) before it is overwritten.
+  std::memcpy(word_.data(), &line_[static_cast<size_t>(rd_ptr_) * word_bytes], word_bytes);
+  // Pack the last column of rows 0..rows-2 into the line buffer.
+  for (unsigned r = 0; r + 1 < rows_; ++r) std::memcpy(word + r * elem_, at(r, cols_ - 1), elem_);
+  // win_shift: every register moves one column on; the new column 0 takes the input and the
+  // unpacked word. A moving head stands for the shift (each row keeps its columns twice).
+  head_ = head_ == 0 ? cols_ - 1 : head_ - 1;
+  for (unsigned r = 0; r < rows_; ++r) {
+    const uint8_t* src = r == 0 ? elem : &word_[(r - 1) * elem_];
+    std::memcpy(reg(r, head_), src, elem_);
+    std::memcpy(reg(r, head_ + cols_), src, elem_);
+  }
+  wr_ptr_ = wr_ptr_ == 0 ? line_len_ - 1 : wr_ptr_ - 1;
+  rd_ptr_ = rd_ptr_ == 0 ? line_len_ - 1 : rd_ptr_ - 1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Core
+
+StereoCore::StereoCore(const StereoCoreConfig& cfg, AxisFifo& s_axis_left, AxisFifo& s_axis_right,
+                       AxisFifo& m_axis)
+    : cfg_(cfg), in_l_(s_axis_left), in_r_(s_axis_right), out_(m_axis), regs_("stereo") {
+  cfg_.validate();
+  st_ = (cfg_.wt - 1) / 2;
+  s_ = (cfg_.w - 1) / 2;
+  wt_ = cfg_.wt;
+  w_ = cfg_.w;
+  pl_ = cfg_.pl;
+  dr_ = cfg_.dr();
+  h_ = cfg_.h();
+  vec_len_ = wt_ * wt_ + 6;
+  vec_bytes_ = (vec_len_ + 15) & ~15u;
+  costs_off_ = vec_bytes_;
+  elem_l_ = vec_bytes_ + 2 * dr_;
+  int_bits_ = cfg_.algo().int_bits();
+  frac_bits_ = cfg_.diss_frac_bits;
+
+  const unsigned line = cfg_.line_width();
+  const unsigned right_cols = w_ + cfg_.dmax;
+  img_l_.configure(wt_, wt_, 1, line);
+  img_r_.configure(wt_, wt_, 1, line);
+  mc_l_.configure(w_, w_, elem_l_, line);
+  mc_r_.configure(w_, right_cols, vec_bytes_, line);
+  wb_l_.configure(w_, w_, 1, line);
+  wb_r_.configure(w_, right_cols, 1, line);
+
+  for (int diff = -255; diff <= 255; ++diff) {
+    const int sign = diff >= 0 ? 1 : -1;
+    census_code_[diff + 255] =
+        static_cast<uint8_t>(16 + sign * static_cast<int>(fig39_magnitude(std::abs(diff))));
+  }
+  for (unsigned a = 0; a < 256; ++a) weight_code_[a] = static_cast<uint8_t>(fig39_magnitude(a));
+  // The if-chain of Figure 3.12 lines 36-56, decided on the bits of the weight.
+  for (unsigned v = 0; v <= 16; ++v) {
+    ShiftCode& c = shift_[v];
+    c.keep_mask = ~0u;
+    if (v & 16u)
+      c.sh = 4;
+    else if ((v & 8u) && (v & 4u))
+      c.sh = 4, c.sub_sh = 2, c.sub_mask = ~0u;
+    else if (v & 8u)
+      c.sh = 3;
+    else if (v & 4u)
+      c.sh = 2;
+    else if (v & 2u)
+      c.sh = 1;
+    else if (v & 1u)
+      c.sh = 0;
+    else
+      c.keep_mask = 0;
+  }
+  for (unsigned a = 0; a < 256; ++a) shift_by_diff_[a] = shift_[weight_code_[a]];
+  // Regions of Figure 3.3 in window coordinates: register (r, c) holds the pixel sT - r rows
+  // and sT - c columns from the centre, so r > sT is north and c > sT is west.
+  region_.assign(wt_ * wt_, 6);
+  for (unsigned r = 0; r < wt_; ++r)
+    for (unsigned c = 0; c < wt_; ++c) {
+      uint8_t g;
+      if (r == st_ && c == st_)
+        g = 6;
+      else if (c == st_)
+        g = 2;  // CC
+      else if (r == st_)
+        g = 3;  // CR
+      else if (r > st_)
+        g = c > st_ ? 0 : 1;  // NW, NE
+      else
+        g = c > st_ ? 4 : 5;  // SW, SE
+      region_[r * wt_ + c] = g;
+    }
+
+  rec_l_.assign(elem_l_, 0);
+  rec_r_.assign(vec_bytes_, 0);
+  zero_l_.assign(elem_l_, 0);
+  zero_r_.assign(vec_bytes_, 0);
+  for (unsigned k = 0; k < wt_ * wt_; ++k) zero_l_[k] = zero_r_[k] = 16;  // census element 0
+  w_ref_.assign(w_ * w_, 0);
+
+  using namespace stereo_regs;
+  RegDef ctrl;
+  ctrl.name = "CTRL";
+  ctrl.rw_mask = kCtrlAutoRestart;
+  ctrl.on_write = [this](uint32_t, uint32_t written) {
+    if (written & kCtrlStart) {
+      start_pending_ = true;
+      done_ = false;
+    }
+  };
+  ctrl.on_read = [this](uint32_t stored) {
+    uint32_t v = stored & kCtrlAutoRestart;
+    if (busy())
+      v |= kCtrlStart;
+    else
+      v |= kCtrlIdle;
+    if (done_) v |= kCtrlDone;
+    return v;
+  };
+  regs_.add(kCtrl, std::move(ctrl));
+  RegDef status;
+  status.name = "STATUS";
+  status.rw_mask = 0;
+  status.w1c_mask = kStatusFrameDone | kStatusCfgError;
+  regs_.add(kStatus, std::move(status));
+  regs_.add(kIer, RegDef{"IER", 0, kIerFrameDone, 0, nullptr, nullptr});
+  regs_.add(kWidth, RegDef{"WIDTH", cfg_.width, 0xFFFFu, 0, nullptr, nullptr});
+  regs_.add(kHeight, RegDef{"HEIGHT", cfg_.height, 0xFFFFu, 0, nullptr, nullptr});
+  regs_.add(kDmin, RegDef{"DMIN", cfg_.dmin, 0xFFu, 0, nullptr, nullptr});
+  regs_.add(kDmax, RegDef{"DMAX", cfg_.dmax, 0xFFu, 0, nullptr, nullptr});
+  regs_.add(kFrameCycles, RegDef{"FRAME_CYCLES", 0, 0, 0, nullptr, nullptr});
+  const uint32_t config_word = (wt_ << kConfigWtShift) | (w_ << kConfigWShift) |
+                               (pl_ << kConfigPlShift) | ((dr_ & 0xFFu) << kConfigDrShift);
+  regs_.add(kConfig, RegDef{"CONFIG", config_word, 0, 0, nullptr, nullptr});
+}
+
+bool StereoCore::irq() const {
+  using namespace stereo_regs;
+  return (regs_.get(kStatus) & kStatusFrameDone) && (regs_.get(kIer) & kIerFrameDone);
+}
+
+bool StereoCore::begin_frame(uint64_t cycle) {
+  using namespace stereo_regs;
+  start_pending_ = false;
+  const unsigned m = regs_.get(kWidth), n = regs_.get(kHeight);
+  const unsigned dmin = regs_.get(kDmin), dmax = regs_.get(kDmax);
+  const bool ok = m > std::max(wt_, w_ + cfg_.dmax) && m <= cfg_.line_width() &&
+                  n >= std::max(wt_, w_) && dmax >= dmin && dmax - dmin + 1 == dr_ &&
+                  dmax <= cfg_.dmax;
+  if (!ok) {
+    regs_.set_bits(kStatus, kStatusCfgError);
+    return false;
+  }
+  m_ = m;
+  n_ = n;
+  dmin_ = dmin;
+  n_pix_ = static_cast<uint64_t>(m) * n;
+  latency_ = cfg_.latency_for(m);
+  total_iters_ = n_pix_ + latency_;
+  c_t_ = static_cast<uint64_t>(m) * st_ + st_;
+  const uint8_t zero = 0;
+  img_l_.start(m, &zero);
+  img_r_.start(m, &zero);
+  mc_l_.start(m, zero_l_.data());
+  mc_r_.start(m, zero_r_.data());
+  wb_l_.start(m, &zero);
+  wb_r_.start(m, &zero);
+  iter_ = 0;
+  phase_ = 0;
+  fetched_ = computed_ = false;
+  running_ = true;
+  last_frame_start = cycle;
+  return true;
+}
+
+void StereoCore::end_frame(uint64_t cycle) {
+  using namespace stereo_regs;
+  running_ = false;
+  done_ = true;
+  ++frames;
+  last_frame_end = cycle;
+  last_frame_cycles = cycle - last_frame_start + 1;
+  regs_.set(kFrameCycles, static_cast<uint32_t>(last_frame_cycles));
+  regs_.set_bits(kStatus, kStatusFrameDone);
+  if (regs_.get(kCtrl) & kCtrlAutoRestart) start_pending_ = true;
+}
+
+void StereoCore::tick(uint64_t cycle) {
+  if (!running_) {
+    if (!start_pending_ || !begin_frame(cycle)) return;
+  }
+  ++busy_cycles;
+  if (phase_ == 0 && !fetched_) {
+    uint8_t left = 0, right = 0;
+    if (iter_ < n_pix_) {
+      if (!in_l_.can_pop() || !in_r_.can_pop()) {
+        ++starve_cycles;
+        return;
+      }
+      AxisBeat bl, br;
+      in_l_.try_pop(bl);
+      in_r_.try_pop(br);
+      left = static_cast<uint8_t>(bl.data[0]);
+      right = static_cast<uint8_t>(br.data[0]);
+      last_id_ = br.id;
+      last_dest_ = br.dest;
+      ++pixels_in;
+    }
+    fetch_stage(left, right);
+    fetched_ = true;
+  }
+  const bool producing = iter_ >= latency_;
+  if (producing && !computed_) {
+    compute_partition(phase_);
+    computed_ = true;
+  }
+  if (phase_ + 1 < h_) {
+    ++phase_;
+    computed_ = false;
+    return;
+  }
+  if (producing) {
+    AxisBeat b;
+    b.data[0] = dmin_ + min_idx_;
+    b.keep = 1;
+    b.user = iter_ == latency_ ? 1 : 0;
+    b.last = iter_ + 1 == total_iters_;
+    b.id = last_id_;
+    b.dest = last_dest_;
+    if (!out_.try_push(b)) {
+      ++stall_cycles;
+      return;
+    }
+    ++pixels_out;
+  }
+  ++iterations;
+  ++iter_;
+  phase_ = 0;
+  fetched_ = computed_ = false;
+  if (iter_ == total_iters_) end_frame(cycle);
+}
+
+void StereoCore::transform(const StereoWindowBuffer& win, bool in_frame, uint8_t* vec) const {
+  std::memset(vec, 0, vec_bytes_);
+  if (!in_frame) {
+    std::memset(vec, 16, wt_ * wt_);
+    return;
+  }
+  const int centre = *win.at(st_, st_);
+  uint8_t* av = vec + wt_ * wt_;
+  for (unsigned r = 0; r < wt_; ++r) {
+    const uint8_t* row = win.at(r, 0);
+    for (unsigned c = 0; c < wt_; ++c) {
+      const int p = row[c];
+      const unsigned k = r * wt_ + c;
+      vec[k] = census_code_[p - centre + 255];
+      if (p >= centre && region_[k] < 6) ++av[region_[k]];
+    }
+  }
+}
+
+void StereoCore::fetch_stage(uint8_t left, uint8_t right) {
+  img_l_.push(&left);
+  img_r_.push(&right);
+  // Transformation of the windows centred c_T positions behind the newest pixel.
+  const bool in_frame = iter_ >= c_t_ && iter_ - c_t_ < n_pix_;
+  transform(img_l_, in_frame, rec_l_.data());
+  transform(img_r_, in_frame, rec_r_.data());
+  mc_r_.push(rec_r_.data());
+  uint16_t costs[256];
+  for (unsigned dd = 0; dd < dr_; ++dd)
+    costs[dd] = static_cast<uint16_t>(sad(rec_l_.data(), mc_r_.at(0, dmin_ + dd), vec_bytes_));
+  std::memcpy(rec_l_.data() + costs_off_, costs, 2 * dr_);
+  mc_l_.push(rec_l_.data());
+  wb_l_.push(img_l_.at(st_, st_));
+  wb_r_.push(img_r_.at(st_, st_));
+  if (iter_ >= latency_) {
+    // Compute Weights of the reference window, shared by the h partitions of this pixel.
+    const int centre = *wb_l_.at(s_, s_);
+    for (unsigned r = 0; r < w_; ++r) {
+      const uint8_t* row = wb_l_.at(r, 0);
+      for (unsigned c = 0; c < w_; ++c)
+        w_ref_[r * w_ + c] = weight_code_[std::abs(row[c] - centre)];
+    }
+  }
+}
+
+void StereoCore::compute_partition(unsigned k) {
+  const uint64_t int_mask = (1ull << int_bits_) - 1;
+  const uint64_t fix_mask = (1ull << (int_bits_ + frac_bits_)) - 1;
+  uint64_t curr_d = 0;
+  unsigned curr_idx = 0;
+  for (unsigned y = 0; y < pl_; ++y) {
+    // Window Selection: candidate y of partition k is column dmin + k*Pl + y of the right
+    // buffers (disparity index k*Pl + y).
+    const unsigned dd = k * pl_ + y;
+    const unsigned col = dmin_ + dd;
+    const int centre = *wb_r_.at(s_, s_ + col);
+    uint64_t num = 0, den = 0;
+    for (unsigned r = 0; r < w_; ++r) {
+      const uint8_t* cand = wb_r_.at(r, col);
+      const uint8_t* left = mc_l_.at(r, 0) + costs_off_ + 2 * dd;
+      const uint8_t* wref = &w_ref_[r * w_];
+      for (unsigned c = 0; c < w_; ++c) {
+        const ShiftCode& wq = shift_by_diff_[std::abs(cand[c] - centre)];
+        const ShiftCode& wp = shift_[wref[c]];
+        uint16_t mc;
+        std::memcpy(&mc, left + static_cast<size_t>(c) * elem_l_, 2);
+        const uint32_t par_den = shift_mul(wref[c], wq);  // w(Q,C) x w(P,R)
+        const uint32_t par_num = shift_mul(mc, wq);       // w(Q,C) x MC
+        num += shift_mul(par_num, wp);                    // w(Q,C) x w(P,R) x MC
+        den += par_den;
+      }
+    }
+    if (num > int_mask) ++num_overflows;
+    // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den): truncating, F fractional bits.
+    const uint64_t v_num = (num & int_mask) << frac_bits_;
+    const uint64_t v_den = (den & int_mask) << frac_bits_;
+    const uint64_t d = v_den ? ((v_num << frac_bits_) / v_den) & fix_mask : fix_mask;
+    // SelectMin: the first of equal minima wins.
+    if (y == 0 || d < curr_d) {
+      curr_d = d;
+      curr_idx = y;
+    }
+  }
+  // Figure 3.13 line 8: a later partition replaces the minimum only when strictly smaller.
+  if (k == 0 || curr_d < min_d_) {
+    min_d_ = curr_d;
+    min_idx_ = k * pl_ + curr_idx;
+  }
+  ++partitions;
+}
+
+void StereoCore::register_stats(StatsRegistry& reg, const std::string& prefix) const {
+  reg.counter(prefix + ".frames", &frames, "frames", "disparity maps completed");
+  reg.counter(prefix + ".busy_cycles", &busy_cycles, "cycles",
+              "cycles inside frames, first cycle to the push of the last disparity");
+  reg.counter(prefix + ".starve_cycles", &starve_cycles, "cycles",
+              "cycles the loop waited for a left/right pixel pair");
+  reg.counter(prefix + ".stall_cycles", &stall_cycles, "cycles",
+              "cycles the loop waited for room on m_axis");
+  reg.counter(prefix + ".pixels_in", &pixels_in, "pixels", "left/right pixel pairs read");
+  reg.counter(prefix + ".pixels_out", &pixels_out, "pixels", "disparities written");
+  reg.counter(prefix + ".iterations", &iterations, "iterations",
+              "main-loop iterations completed (n*m + latency per frame)");
+  reg.counter(prefix + ".partitions", &partitions, "passes",
+              "ComputeDissimilarity/SelectMin passes of Pl disparity levels");
+  reg.counter(prefix + ".num_overflows", &num_overflows, "values",
+              "dissimilarity numerators wider than the integer bits (wrapped)");
+  reg.counter(prefix + ".last_frame_cycles", &last_frame_cycles, "cycles",
+              "length of the last frame");
+  const unsigned h = h_;
+  reg.derived(
+      prefix + ".utilisation",
+      [this, h]() {
+        return busy_cycles ? static_cast<double>(iterations) * h / static_cast<double>(busy_cycles)
+                           : 0.0;
+      },
+      "ratio", "loop cycles doing work over busy cycles (1 = never stalled or starved)");
+}
+
+}  // namespace zvp
