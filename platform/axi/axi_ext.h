@@ -26,6 +26,7 @@ struct AxiExt : tlm::tlm_extension<AxiExt> {
   uint32_t id = 0;          // AXI ID
   uint8_t cache = 0, prot = 0;
   int master = -1;          // index of the issuing master in the stats registry
+  bool timing_only = false; // cost-model traffic of the PS stub: occupies the bus, moves no data
   // Accumulated by the path: time spent waiting for shared resources (port FIFOs, DDR
   // arbitration), so the master can account its stall cycles.
   sc_core::sc_time wait_time = sc_core::SC_ZERO_TIME;

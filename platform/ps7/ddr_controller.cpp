@@ -193,8 +193,10 @@ sc_time DdrController::serve(const Req& r) {
                     }()).c_str());
     return sc_time(p_.latency_cycles * period_ps_, SC_PS);
   }
-  if (write) mem_.write(addr, p.get_data_ptr(), len);
-  else mem_.read(addr, p.get_data_ptr(), len);
+  if (!ext || !ext->timing_only) {
+    if (write) mem_.write(addr, p.get_data_ptr(), len);
+    else mem_.read(addr, p.get_data_ptr(), len);
+  }
   p.set_response_status(tlm::TLM_OK_RESPONSE);
 
   // Sequential when the burst continues the previous one of the same source (UG585 measures

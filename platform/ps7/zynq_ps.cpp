@@ -1,5 +1,7 @@
 #include "zynq_ps.h"
 
+#include <stdexcept>
+
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -11,7 +13,7 @@ void ZynqParams::read(Config& c) {
                         "(AXI4 HP 128-bit, DDR4 64-bit)");
   const bool mp = family == "zynqmp";
   // Family defaults (UG585 for Zynq-7000, UG1085 for Zynq UltraScale+).
-  cpu_mhz = mp ? 1200.0 : 666.667;
+  cpu.clock_mhz = mp ? 1200.0 : 666.667;
   if (mp) {
     ddr.clock_mhz = 1200.0;  // DDR4-2400
     ddr.bus_bits = 64;
@@ -28,7 +30,8 @@ void ZynqParams::read(Config& c) {
   }
   acp = hp[0];
   acp.data_bits = mp ? 128 : 64;
-  cpu_mhz = c.get_double("platform.cpu_mhz", cpu_mhz, 100, 2000, "application CPU clock");
+  cpu.read(c, "cpu");
+  gp0.read(c, "gp0");
   ddr.read(c, "ddr");
   for (unsigned i = 0; i < 4; ++i) hp[i].read(c, "hp" + std::to_string(i));
   acp.read(c, "acp");
@@ -43,7 +46,18 @@ ZynqPs::ZynqPs(sc_core::sc_module_name name, const ZynqParams& p)
       s_axi_hp("s_axi_hp", 4,
                [&p](const char* n, size_t i) { return new AxiSlavePort(n, p.hp[i]); }),
       s_axi_acp("s_axi_acp", p.acp),
+      cpu("cpu", p.cpu),
+      m_axi_gp0("m_axi_gp0", p.gp0),
+      irq_f2p("irq_f2p", 16),
       p_(p) {
+  cpu.m_axi_gp0.bind(m_axi_gp0.s_axi);
+  cpu.m_ddr.bind(ddr.s_axi[DdrController::kCpu]);
+  for (unsigned i = 0; i < 16; ++i) cpu.irq_f2p[i].bind(irq_f2p[i]);
+  cpu.set_backdoor([this](uint64_t a, uint8_t* d, uint64_t n, bool write) {
+    if (!ddr.memory().contains(a, n)) throw std::out_of_range("DRAM backdoor outside the DRAM");
+    if (write) ddr.memory().write(a, d, n);
+    else ddr.memory().read(a, d, n);
+  });
   for (unsigned i = 0; i < 4; ++i) s_axi_hp[i].m_ddr.bind(ddr.s_axi[DdrController::kHp0 + i]);
   s_axi_acp.m_ddr.bind(ddr.s_axi[DdrController::kAcp]);
 }
@@ -53,7 +67,14 @@ sc_core::sc_time ZynqPs::min_latency(unsigned port, unsigned bytes) const {
   return sp.min_latency(ddr.min_latency(bytes));
 }
 
+sc_core::sc_time ZynqPs::lookahead(unsigned port) const {
+  const AxiSlavePort& sp = port < 4 ? s_axi_hp[port] : s_axi_acp;
+  return ddr.period() * double(p_.ddr.latency_cycles) +
+         sp.period() * double(sp.params().resp_latency_cycles);
+}
+
 void ZynqPs::register_stats(StatsRegistry& reg) const {
+  cpu.register_stats(reg, "ips.cpu");
   ddr.register_stats(reg, "ports.ddr");
   for (unsigned i = 0; i < 4; ++i) s_axi_hp[i].register_stats(reg, "ports.hp" + std::to_string(i));
   s_axi_acp.register_stats(reg, "ports.acp");

@@ -9,6 +9,8 @@
 
 #include "platform/ps7/axi_slave_port.h"
 #include "platform/ps7/ddr_controller.h"
+#include "platform/ps7/gp_interconnect.h"
+#include "platform/ps7/ps7_cpu.h"
 
 namespace zvp {
 
@@ -17,7 +19,8 @@ class StatsRegistry;
 
 struct ZynqParams {
   std::string family = "zynq7000";  // or "zynqmp"
-  double cpu_mhz = 666.667;
+  CpuParams cpu;
+  GpParams gp0;
   DdrParams ddr;
   SlavePortParams hp[4];
   SlavePortParams acp;
@@ -31,10 +34,20 @@ class ZynqPs final : public sc_core::sc_module {
   DdrController ddr;
   sc_core::sc_vector<AxiSlavePort> s_axi_hp;
   AxiSlavePort s_axi_acp;
+  Ps7Cpu cpu;
+  GpInterconnect m_axi_gp0;
+  // IRQ_F2P[15:0]: PL interrupt lines into the GIC (IDs 61-68 and 84-91).
+  sc_core::sc_vector<sc_core::sc_signal<bool>> irq_f2p;
+  static unsigned gic_id(unsigned f2p) { return f2p < 8 ? 61 + f2p : 84 + (f2p - 8); }
+
+  static constexpr uint64_t kGp0Base = 0x40000000, kGp1Base = 0x80000000;
 
   const ZynqParams& params() const { return p_; }
   // Lower bound of the request-to-response time through HP port i (or the ACP for i = 4).
   sc_core::sc_time min_latency(unsigned port, unsigned bytes) const;
+  // Minimum time from the DDR controller's decision on a burst to its completion at the PL
+  // side of HP port i (ACP for i = 4): the clock domains' sync horizon.
+  sc_core::sc_time lookahead(unsigned port) const;
 
   void register_stats(StatsRegistry& reg) const;
   void trace(sc_core::sc_trace_file* tf);

@@ -10,7 +10,7 @@
 namespace zvp {
 
 inline const std::vector<std::string>& report_types() {
-  static const std::vector<std::string> t = {"zvp/ddr",     "zvp/axi_port", "zvp/gp",
+  static const std::vector<std::string> t = {"zvp/ddr",     "zvp/axi_port", "zvp/gp", "zvp/axi_lite",
                                              "zvp/ps7",     "zvp/axi_dma",  "zvp/axi_vdma",
                                              "zvp/axi_cdma", "zvp/axi_timer", "zvp/accel",
                                              "zvp/stream"};

@@ -1,0 +1,241 @@
+#include "ps7_cpu.h"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "platform/sim/config.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+using sc_core::sc_time;
+using sc_core::SC_ZERO_TIME;
+
+namespace {
+Hal* g_current = nullptr;  // the CPU whose firmware thread runs (one CPU runs firmware)
+}
+
+void CpuParams::read(Config& c, const std::string& s) {
+  clock_mhz = c.get_double(s + ".clock_mhz", clock_mhz, 50, 3000, "CPU clock");
+  cpi.alu = c.get_double(s + ".cpi_alu", cpi.alu, 0.1, 100, "cycles per integer ALU instruction");
+  cpi.mul = c.get_double(s + ".cpi_mul", cpi.mul, 0.1, 100, "cycles per integer multiply");
+  cpi.div = c.get_double(s + ".cpi_div", cpi.div, 0.1, 200, "cycles per integer divide");
+  cpi.load = c.get_double(s + ".cpi_load", cpi.load, 0.1, 100, "cycles per L1-hit load");
+  cpi.store = c.get_double(s + ".cpi_store", cpi.store, 0.1, 100, "cycles per store");
+  cpi.branch = c.get_double(s + ".cpi_branch", cpi.branch, 0.1, 100, "cycles per branch");
+  cpi.vfp = c.get_double(s + ".cpi_vfp", cpi.vfp, 0.1, 100, "cycles per VFP add/mul/mac");
+  cpi.vfp_div = c.get_double(s + ".cpi_vfp_div", cpi.vfp_div, 0.1, 200, "cycles per VFP div/sqrt");
+  cpi.neon = c.get_double(s + ".cpi_neon", cpi.neon, 0.1, 100, "cycles per NEON instruction");
+  cache_op_cycles_per_line = c.get_double(s + ".cache_op_cycles_per_line", cache_op_cycles_per_line,
+                                          0, 1000, "cost of a cache clean/invalidate per line");
+  mem_outstanding = static_cast<unsigned>(c.get_int(s + ".mem_outstanding", mem_outstanding, 1, 32,
+                                                    "L2 line fills in flight"));
+  irq_latency_cycles = c.get_double(s + ".irq_latency_cycles", irq_latency_cycles, 0, 100000,
+                                    "interrupt entry latency in CPU cycles");
+}
+
+Hal& Hal::current() {
+  if (!g_current) throw std::logic_error("Hal::current(): no firmware thread is running");
+  return *g_current;
+}
+
+uint32_t Hal::in32(uint64_t a) {
+  uint32_t v = 0;
+  cpu_.mmio(a, &v, 4, false);
+  return v;
+}
+void Hal::out32(uint64_t a, uint32_t v) { cpu_.mmio(a, &v, 4, true); }
+uint8_t Hal::in8(uint64_t a) {
+  uint8_t v = 0;
+  cpu_.mmio(a, &v, 1, false);
+  return v;
+}
+void Hal::out8(uint64_t a, uint8_t v) { cpu_.mmio(a, &v, 1, true); }
+uint16_t Hal::in16(uint64_t a) {
+  uint16_t v = 0;
+  cpu_.mmio(a, &v, 2, false);
+  return v;
+}
+void Hal::out16(uint64_t a, uint16_t v) { cpu_.mmio(a, &v, 2, true); }
+uint64_t Hal::in64(uint64_t a) {
+  uint64_t lo = in32(a), hi = in32(a + 4);
+  return lo | (hi << 32);
+}
+void Hal::out64(uint64_t a, uint64_t v) {
+  out32(a, static_cast<uint32_t>(v));
+  out32(a + 4, static_cast<uint32_t>(v >> 32));
+}
+
+void Hal::dcache_flush_range(uint64_t addr, uint64_t len) {
+  const uint64_t line = cpu_.p_.cache_line;
+  uint64_t lines = len ? ((addr + len + line - 1) / line - addr / line) : 0;
+  cpu_.st.cache_lines += lines;
+  wait_cycles(lines * cpu_.p_.cache_op_cycles_per_line);
+}
+void Hal::dcache_invalidate_range(uint64_t addr, uint64_t len) { dcache_flush_range(addr, len); }
+
+bool Hal::irq_pending(unsigned f2p) const {
+  return f2p < cpu_.irq_f2p.size() && cpu_.irq_f2p[f2p].read();
+}
+
+void Hal::wait_irq(unsigned f2p) {
+  if (f2p >= cpu_.irq_f2p.size()) throw std::out_of_range("IRQ_F2P line out of range");
+  ++cpu_.st.irq_waits;
+  while (!cpu_.irq_f2p[f2p].read()) sc_core::wait(cpu_.irq_ev_);
+  wait_cycles(cpu_.p_.irq_latency_cycles);
+}
+
+void Hal::usleep(double us) { sc_core::wait(sc_time(us, sc_core::SC_US)); }
+
+void Hal::wait_cycles(double n) {
+  if (n > 0) sc_core::wait(cpu_.period_ * n);
+}
+
+void Hal::compute(const InstrMix& m) {
+  const double cycles = cpu_.p_.cpi.cycles(m);
+  cpu_.st.compute_cycles += static_cast<uint64_t>(std::llround(cycles));
+  cpu_.st.instructions += m.instructions();
+  const sc_time t0 = sc_core::sc_time_stamp();
+  const sc_time t_compute = cpu_.period_ * cycles;
+  cpu_.dram_traffic(m.dram_read_bytes, m.dram_write_bytes);
+  const sc_time spent = sc_core::sc_time_stamp() - t0;
+  if (t_compute > spent) sc_core::wait(t_compute - spent);
+}
+
+uint64_t Hal::time_ticks() const {
+  return static_cast<uint64_t>(sc_core::sc_time_stamp() / (cpu_.period_ * 2.0));
+}
+
+void Hal::load_ddr(uint64_t addr, const void* src, uint64_t len) {
+  if (!cpu_.backdoor_) throw std::logic_error("Hal::load_ddr: no DRAM backdoor");
+  cpu_.backdoor_(addr, const_cast<uint8_t*>(static_cast<const uint8_t*>(src)), len, true);
+}
+void Hal::read_ddr(uint64_t addr, void* dst, uint64_t len) {
+  if (!cpu_.backdoor_) throw std::logic_error("Hal::read_ddr: no DRAM backdoor");
+  cpu_.backdoor_(addr, static_cast<uint8_t*>(dst), len, false);
+}
+
+Ps7Cpu::Ps7Cpu(sc_core::sc_module_name name, const CpuParams& p)
+    : sc_module(name), m_axi_gp0("m_axi_gp0"), m_ddr("m_ddr"), irq_f2p("irq_f2p", 16), p_(p),
+      period_(1e6 / p.clock_mhz, sc_core::SC_PS), hal_(*this) {
+  m_ddr.register_nb_transport_bw(this, &Ps7Cpu::ddr_bw);
+  SC_THREAD(run);
+  SC_METHOD(irq_monitor);
+  for (auto& i : irq_f2p) sensitive << i;
+  dont_initialize();
+}
+
+void Ps7Cpu::irq_monitor() { irq_ev_.notify(SC_ZERO_TIME); }
+
+void Ps7Cpu::run() {
+  if (!fw_) return;  // no firmware: the CPU stays in reset
+  g_current = &hal_;
+  fw_(hal_);
+  g_current = nullptr;
+  if (on_exit_) on_exit_();
+  else sc_core::sc_stop();
+}
+
+void Ps7Cpu::mmio(uint64_t addr, void* data, unsigned len, bool write) {
+  tlm::tlm_generic_payload p;
+  p.set_address(addr);
+  p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+  p.set_data_ptr(static_cast<unsigned char*>(data));
+  p.set_data_length(len);
+  p.set_streaming_width(len);
+  p.set_byte_enable_ptr(nullptr);
+  p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  sc_time d = SC_ZERO_TIME;
+  m_axi_gp0->b_transport(p, d);
+  if (d > SC_ZERO_TIME) sc_core::wait(d);
+  ++(write ? st.mmio_writes : st.mmio_reads);
+  if (p.get_response_status() != tlm::TLM_OK_RESPONSE) {
+    ++st.mmio_errors;
+    if (!write) std::memset(data, 0, len);
+  }
+}
+
+tlm::tlm_sync_enum Ps7Cpu::ddr_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time& d) {
+  if (ph == tlm::BEGIN_RESP) {
+    for (size_t i = 0; i < line_pool_.size(); ++i)
+      if (line_pool_[i].get() == &p) ddr_done_.emplace_back(sc_core::sc_time_stamp() + d, int(i));
+    ddr_ev_.notify(SC_ZERO_TIME);
+  }
+  return tlm::TLM_COMPLETED;
+}
+
+void Ps7Cpu::dram_traffic(uint64_t rd, uint64_t wr) {
+  if (!rd && !wr) return;
+  st.dram_read_bytes += rd;
+  st.dram_write_bytes += wr;
+  const unsigned line = p_.cache_line;
+  uint64_t nrd = (rd + line - 1) / line, nwr = (wr + line - 1) / line;
+  if (line_pool_.empty()) {
+    line_buf_.assign(line, 0);
+    for (unsigned i = 0; i < p_.mem_outstanding; ++i) {
+      line_pool_.push_back(std::make_unique<tlm::tlm_generic_payload>());
+      auto* e = new AxiExt;
+      e->beats = static_cast<uint16_t>(line / 8);
+      e->beat_bytes = 8;
+      e->timing_only = true;
+      line_pool_.back()->set_extension(e);
+      line_pool_.back()->set_data_ptr(line_buf_.data());
+      line_pool_.back()->set_data_length(line);
+      line_pool_.back()->set_streaming_width(line);
+    }
+  }
+  std::vector<bool> busy(line_pool_.size(), false);
+  unsigned in_flight = 0;
+  while (nrd + nwr > 0 || in_flight > 0) {
+    const sc_time now = sc_core::sc_time_stamp();
+    for (auto it = ddr_done_.begin(); it != ddr_done_.end();) {
+      if (it->first <= now) {
+        busy[it->second] = false;
+        --in_flight;
+        it = ddr_done_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (nrd + nwr > 0 && in_flight < line_pool_.size()) {
+      int idx = 0;
+      while (busy[idx]) ++idx;
+      busy[idx] = true;
+      ++in_flight;
+      // Interleave reads and writes in proportion, as a streaming kernel would.
+      const bool write = nwr > 0 && (nrd == 0 || nwr * 2 > nrd);
+      (write ? nwr : nrd)--;
+      tlm::tlm_generic_payload& p = *line_pool_[idx];
+      p.set_address(stream_addr_);
+      stream_addr_ = kStreamBase + ((stream_addr_ - kStreamBase + line) % kStreamSpan);
+      p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+      p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+      tlm::tlm_phase ph = tlm::BEGIN_REQ;
+      sc_time d = SC_ZERO_TIME;
+      if (m_ddr->nb_transport_fw(p, ph, d) == tlm::TLM_COMPLETED) ddr_done_.emplace_back(now + d, idx);
+      sc_core::wait(period_);  // the L2 takes one request per CPU cycle at most
+      continue;
+    }
+    sc_time next = sc_core::SC_ZERO_TIME;
+    bool have = false;
+    for (auto& x : ddr_done_)
+      if (!have || x.first < next) next = x.first, have = true;
+    if (have) sc_core::wait(next - now, ddr_ev_);
+    else sc_core::wait(ddr_ev_);
+  }
+}
+
+void Ps7Cpu::register_stats(StatsRegistry& reg, const std::string& pre) const {
+  reg.counter(pre + ".mmio_reads", &st.mmio_reads, "count", "MMIO reads over M_AXI_GP0");
+  reg.counter(pre + ".mmio_writes", &st.mmio_writes, "count", "MMIO writes over M_AXI_GP0");
+  reg.counter(pre + ".mmio_errors", &st.mmio_errors, "count", "MMIO accesses answered with an error");
+  reg.counter(pre + ".compute_cycles", &st.compute_cycles, "cycles", "cycles charged by the cost model");
+  reg.counter(pre + ".instructions", &st.instructions, "count", "instructions charged");
+  reg.counter(pre + ".dram_read_bytes", &st.dram_read_bytes, "B", "cost-model reads beyond L2");
+  reg.counter(pre + ".dram_write_bytes", &st.dram_write_bytes, "B", "cost-model writes beyond L2");
+  reg.counter(pre + ".irq_waits", &st.irq_waits, "count", "interrupt waits");
+  reg.counter(pre + ".cache_lines", &st.cache_lines, "lines", "lines cleaned or invalidated");
+}
+
+}  // namespace zvp

@@ -1,0 +1,128 @@
+// The application CPU as an instruction-level stub. Firmware is C++ that runs in an
+// SC_THREAD and reaches the hardware only through the Hal: MMIO over M_AXI_GP0, interrupts
+// from IRQ_F2P[15:0] through the GIC, cache maintenance, a cycle counter, and a compute-cost
+// call that charges instruction-class counts (CPI table from [cpu]) and sends the memory
+// traffic beyond the caches to the DDR controller through the L2 port.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "platform/axi/axi_ext.h"
+#include "platform/sim/cost_model.h"
+
+namespace zvp {
+
+class Config;
+class StatsRegistry;
+
+struct CpuParams {
+  double clock_mhz = 666.667;
+  CpiTable cpi;
+  unsigned cache_line = 32;
+  double cache_op_cycles_per_line = 6;  // DCCMVAC / DCIMVAC loop per line
+  unsigned mem_outstanding = 4;         // L2 line fills in flight
+  double irq_latency_cycles = 300;      // GIC to handler entry, ISR prologue
+  void read(Config& cfg, const std::string& section);
+};
+
+class Ps7Cpu;
+
+// What firmware sees. One instance per CPU; Hal::current() is the CPU whose firmware thread
+// is running (the BSP-style free functions in firmware/hal use it).
+class Hal {
+ public:
+  explicit Hal(Ps7Cpu& cpu) : cpu_(cpu) {}
+  static Hal& current();
+
+  uint32_t in32(uint64_t addr);
+  void out32(uint64_t addr, uint32_t v);
+  uint8_t in8(uint64_t addr);
+  void out8(uint64_t addr, uint8_t v);
+  uint16_t in16(uint64_t addr);
+  void out16(uint64_t addr, uint16_t v);
+  uint64_t in64(uint64_t addr);
+  void out64(uint64_t addr, uint64_t v);
+
+  void dcache_flush_range(uint64_t addr, uint64_t len);
+  void dcache_invalidate_range(uint64_t addr, uint64_t len);
+  // Waits until IRQ_F2P line `f2p` (0..15) is high; costs the interrupt entry latency.
+  void wait_irq(unsigned f2p);
+  bool irq_pending(unsigned f2p) const;
+  void usleep(double us);
+  void wait_cycles(double cpu_cycles);
+  // Charges an instruction mix: max(compute time, time of its DRAM traffic on the L2 port).
+  void compute(const InstrMix& m);
+  // Global timer (XTime_GetTime): counts at half the CPU clock.
+  uint64_t time_ticks() const;
+  double now_s() const { return sc_core::sc_time_stamp().to_seconds(); }
+
+  // Direct DRAM access for loading inputs before the measured part (a "JTAG download").
+  void load_ddr(uint64_t addr, const void* src, uint64_t len);
+  void read_ddr(uint64_t addr, void* dst, uint64_t len);
+
+ private:
+  Ps7Cpu& cpu_;
+};
+
+class Ps7Cpu final : public sc_core::sc_module {
+ public:
+  tlm_utils::simple_initiator_socket<Ps7Cpu> m_axi_gp0;
+  tlm_utils::simple_initiator_socket<Ps7Cpu> m_ddr;  // L2 -> DDR controller port 0
+  sc_core::sc_vector<sc_core::sc_in<bool>> irq_f2p;
+
+  using Firmware = std::function<void(Hal&)>;
+
+  SC_HAS_PROCESS(Ps7Cpu);
+  Ps7Cpu(sc_core::sc_module_name name, const CpuParams& p);
+
+  void set_firmware(Firmware fw) { fw_ = std::move(fw); }
+  // Called once the firmware returns (default: sc_stop()).
+  void set_on_exit(std::function<void()> f) { on_exit_ = std::move(f); }
+  const CpuParams& params() const { return p_; }
+  sc_core::sc_time period() const { return period_; }
+  Hal& hal() { return hal_; }
+  // Backdoor to DRAM contents for loading inputs (no bus time).
+  void set_backdoor(std::function<void(uint64_t, uint8_t*, uint64_t, bool)> f) {
+    backdoor_ = std::move(f);
+  }
+
+  struct Stats {
+    uint64_t mmio_reads = 0, mmio_writes = 0, mmio_errors = 0;
+    uint64_t compute_cycles = 0, instructions = 0;
+    uint64_t dram_read_bytes = 0, dram_write_bytes = 0;
+    uint64_t irq_waits = 0, cache_lines = 0;
+  } st;
+  void register_stats(StatsRegistry& reg, const std::string& prefix) const;
+
+ private:
+  friend class Hal;
+  void run();
+  void mmio(uint64_t addr, void* data, unsigned len, bool write);
+  void dram_traffic(uint64_t rd, uint64_t wr);  // returns when the lines are transferred
+  tlm::tlm_sync_enum ddr_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
+  void irq_monitor();
+
+  CpuParams p_;
+  sc_core::sc_time period_;
+  Hal hal_;
+  Firmware fw_;
+  std::function<void()> on_exit_;
+  std::function<void(uint64_t, uint8_t*, uint64_t, bool)> backdoor_;
+  sc_core::sc_event irq_ev_, ddr_ev_;
+  std::vector<std::pair<sc_core::sc_time, int>> ddr_done_;
+  std::vector<std::unique_ptr<tlm::tlm_generic_payload>> line_pool_;
+  std::vector<uint8_t> line_buf_;
+  // Cost-model traffic streams through this region (timing only: no data is moved).
+  static constexpr uint64_t kStreamBase = 0x30000000, kStreamSpan = 64ull << 20;
+  uint64_t stream_addr_ = kStreamBase;
+};
+
+}  // namespace zvp

@@ -1,0 +1,221 @@
+#include "clock_domain.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+using sc_core::sc_time;
+using sc_core::SC_ZERO_TIME;
+
+TlmMasterPort::TlmMasterPort(sc_core::sc_module_name name, ClockDomain& dom,
+                             unsigned max_outstanding, int master_id)
+    : sc_module(name), m_axi("m_axi"), dom_(dom), max_out_(max_outstanding), master_(master_id) {
+  m_axi.register_nb_transport_bw(this, &TlmMasterPort::nb_bw);
+  for (unsigned i = 0; i < max_out_; ++i) {
+    slots_.push_back(std::make_unique<Slot>());
+    Slot* s = slots_.back().get();
+    s->ext = new AxiExt;
+    s->p.set_extension(s->ext);  // owned by the payload
+    free_.push_back(s);
+  }
+}
+
+void TlmMasterPort::issue(BusRequest* r, uint64_t cycle) {
+  if (free_.empty()) return;  // a core must check can_issue(); the request is dropped otherwise
+  Slot* s = free_.back();
+  free_.pop_back();
+  s->req = r;
+  s->decided = false;
+  r->issue_cycle = cycle;
+  tlm::tlm_generic_payload& p = s->p;
+  p.set_address(r->addr);
+  p.set_command(r->write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+  p.set_data_ptr(r->data);
+  p.set_data_length(r->len);
+  p.set_streaming_width(r->len);
+  p.set_byte_enable_ptr(nullptr);
+  p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  s->ext->beats = static_cast<uint16_t>(r->beats);
+  s->ext->beat_bytes = static_cast<uint16_t>(r->beat_bytes);
+  s->ext->burst = static_cast<uint8_t>(r->burst);
+  s->ext->id = r->id;
+  s->ext->master = master_;
+  s->ext->wait_time = SC_ZERO_TIME;
+  unsent_.push_back(s);
+  ++outstanding_;
+  ++bursts;
+}
+
+void TlmMasterPort::send_all() {
+  const sc_time now = sc_core::sc_time_stamp();
+  while (!unsent_.empty()) {
+    Slot* s = unsent_.front();
+    unsent_.pop_front();
+    tlm::tlm_phase ph = tlm::BEGIN_REQ;
+    sc_time d = SC_ZERO_TIME;
+    ++undecided_;
+    if (m_axi->nb_transport_fw(s->p, ph, d) == tlm::TLM_COMPLETED) decided(s, now + d);
+  }
+}
+
+tlm::tlm_sync_enum TlmMasterPort::nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph,
+                                        sc_time& d) {
+  if (ph != tlm::BEGIN_RESP) return tlm::TLM_ACCEPTED;
+  for (auto& s : slots_)
+    if (&s->p == &p && s->req && !s->decided) {
+      decided(s.get(), sc_core::sc_time_stamp() + d);
+      break;
+    }
+  return tlm::TLM_COMPLETED;
+}
+
+void TlmMasterPort::decided(Slot* s, sc_time done_at) {
+  s->decided = true;
+  --undecided_;
+  BusRequest* r = s->req;
+  switch (s->p.get_response_status()) {
+    case tlm::TLM_OK_RESPONSE: r->resp = BusResp::Okay; break;
+    case tlm::TLM_ADDRESS_ERROR_RESPONSE: r->resp = BusResp::DecErr; break;
+    default: r->resp = BusResp::SlvErr; break;
+  }
+  if (r->resp != BusResp::Okay) ++errors;
+  else bytes += r->len;
+  r->done_cycle = std::max(dom_.cycle_at(done_at), r->issue_cycle + 1);
+  auto it = std::upper_bound(done_.begin(), done_.end(), r->done_cycle,
+                             [](uint64_t c, const Slot* x) { return c < x->req->done_cycle; });
+  done_.insert(it, s);
+}
+
+BusRequest* TlmMasterPort::poll(uint64_t cycle) {
+  if (done_.empty() || done_.front()->req->done_cycle > cycle) return nullptr;
+  Slot* s = done_.front();
+  done_.erase(done_.begin());
+  BusRequest* r = s->req;
+  s->req = nullptr;
+  free_.push_back(s);
+  --outstanding_;
+  return r;
+}
+
+uint64_t TlmMasterPort::next_done_cycle() const {
+  return done_.empty() ? kNever : done_.front()->req->done_cycle;
+}
+
+ClockDomain::ClockDomain(sc_core::sc_module_name name, double mhz, unsigned quantum_cycles)
+    : sc_module(name), mhz_(mhz), period_(1e6 / mhz, sc_core::SC_PS), quantum_(quantum_cycles) {
+  SC_THREAD(run);
+}
+
+uint64_t ClockDomain::cycle_at(const sc_time& t) const {
+  const uint64_t tv = t.value(), pv = period_.value();
+  return (tv + pv - 1) / pv;
+}
+
+TlmMasterPort& ClockDomain::add_master(const std::string& name, unsigned max_outstanding,
+                                       int master_id) {
+  masters_.push_back(std::make_unique<TlmMasterPort>(name.c_str(), *this, max_outstanding, master_id));
+  return *masters_.back();
+}
+
+void ClockDomain::add_irq(std::function<bool()> probe, sc_core::sc_signal<bool>& out) {
+  irqs_.push_back(Irq{std::move(probe), &out, false});
+}
+
+bool ClockDomain::masters_busy() const {
+  for (const auto& m : masters_)
+    if (m->outstanding() > 0) return true;
+  return false;
+}
+
+void ClockDomain::sync_to(uint64_t c) {
+  const sc_time tc = time_of(c);
+  const sc_time now = sc_core::sc_time_stamp();
+  if (tc > now) {
+    wait(tc - now);
+    ++syncs;
+  }
+  last_sync_cycle_ = c;
+}
+
+void ClockDomain::after_cycle(uint64_t c) {
+  bool unsent = false, irq_change = false;
+  for (const auto& m : masters_) unsent |= m->has_unsent();
+  for (auto& q : irqs_) irq_change |= q.probe() != q.last;
+  if (!unsent && !irq_change && !tracing_) return;
+  sync_to(c);
+  for (auto& m : masters_)
+    if (m->has_unsent()) m->send_all();
+  for (auto& q : irqs_) {
+    bool v = q.probe();
+    if (v != q.last) {
+      q.last = v;
+      q.out->write(v);
+    }
+  }
+  if (tracing_)
+    for (auto& f : trace_hooks_) f();
+}
+
+void ClockDomain::run() {
+  while (true) {
+    const sc_time now = sc_core::sc_time_stamp();
+    uint64_t c = eng_.cycle();
+    const bool idle = eng_.all_idle();
+    if (idle && !masters_busy()) {
+      wait(wake_ev_);
+      uint64_t cn = cycle_at(sc_core::sc_time_stamp());
+      if (cn > eng_.cycle()) {
+        skipped_cycles += cn - eng_.cycle();
+        eng_.set_cycle(cn);
+      }
+      last_sync_cycle_ = eng_.cycle();
+      continue;
+    }
+    // Earliest time an undecided completion could fall on.
+    sc_time horizon = sc_core::SC_ZERO_TIME;
+    bool bounded = false;
+    uint64_t next_done = kNever;
+    for (const auto& m : masters_) {
+      next_done = std::min(next_done, m->next_done_cycle());
+      if (m->has_undecided()) {
+        sc_time h = now + m->lookahead();
+        if (!bounded || h < horizon) horizon = h;
+        bounded = true;
+      }
+    }
+    if (idle) {  // every core waits for the bus: jump to the next cycle anything can happen in
+      uint64_t target = next_done;
+      if (bounded) target = std::min(target, cycle_at(horizon));
+      if (target != kNever && target > c) {
+        skipped_cycles += target - c;
+        eng_.set_cycle(target);
+        c = target;
+      }
+    }
+    const sc_time tc = time_of(c);
+    if (tc > now) {
+      bool need = tracing_ || c - last_sync_cycle_ >= quantum_ || (bounded && tc >= horizon);
+      if (need) {
+        wait(tc - now);
+        ++syncs;
+        last_sync_cycle_ = c;
+        continue;
+      }
+    }
+    eng_.step();
+    ++active_cycles;
+    after_cycle(c);
+  }
+}
+
+void ClockDomain::register_stats(StatsRegistry& reg, const std::string& pre) const {
+  reg.counter(pre + ".active_cycles", &active_cycles, "cycles", "cycles the domain stepped");
+  reg.counter(pre + ".skipped_cycles", &skipped_cycles, "cycles",
+              "cycles skipped while every core was idle");
+  reg.counter(pre + ".syncs", &syncs, "count", "synchronisations with the SystemC kernel");
+}
+
+}  // namespace zvp

@@ -1,0 +1,134 @@
+// A PL clock domain: runs a CycleEngine (the cycle-stepped cores of one clock) inside one
+// SC_THREAD and synchronises with the SystemC kernel only where it must.
+//
+// The domain's local time (its current cycle x period) may run ahead of the kernel. It waits
+// for the kernel to catch up (a "sync") before:
+//  - a cycle in which a bus response could arrive that the domain does not know yet: an
+//    issued burst whose completion time has not been announced has a lower bound of
+//    (last sync + the path's minimum post-decision latency); the domain never passes it;
+//  - sending the bursts its masters issued in a cycle (they leave at that cycle's time);
+//  - changing an interrupt output;
+//  - every `quantum` cycles, so that others never see it further ahead than that;
+//  - every cycle when tracing, so the VCD shows each cycle at its time.
+// Completions announced ahead of time are delivered in the cycle whose edge follows them, so
+// the cycle at which every beat and burst completes does not depend on when syncs happen.
+// When every core is idle and nothing is in flight, the domain sleeps until wake().
+#pragma once
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <systemc>
+#include <tlm>
+#include <tlm_utils/simple_initiator_socket.h>
+
+#include "platform/axi/axi_ext.h"
+#include "platform/sim/bus_if.h"
+#include "platform/sim/cycle_engine.h"
+
+namespace zvp {
+
+class StatsRegistry;
+class ClockDomain;
+
+// A cycle-stepped core's memory-mapped master, as an AXI initiator socket (m_axi).
+class TlmMasterPort final : public sc_core::sc_module, public BusMasterIf {
+ public:
+  tlm_utils::simple_initiator_socket<TlmMasterPort> m_axi;
+
+  TlmMasterPort(sc_core::sc_module_name name, ClockDomain& dom, unsigned max_outstanding,
+                int master_id);
+
+  // Minimum time from the moment a burst's completion is decided to its completion, for the
+  // path behind this socket (the sync horizon). Zero is always safe (and slow).
+  void set_lookahead(sc_core::sc_time t) { lookahead_ = t; }
+
+  bool can_issue() const override { return outstanding_ < max_out_; }
+  void issue(BusRequest* r, uint64_t cycle) override;
+  BusRequest* poll(uint64_t cycle) override;
+  unsigned outstanding() const override { return outstanding_; }
+
+  bool has_unsent() const { return !unsent_.empty(); }
+  bool has_undecided() const { return undecided_ > 0; }
+  void send_all();  // at the current kernel time
+  // Earliest cycle in which a decided completion is due (kNever if none).
+  uint64_t next_done_cycle() const;
+  sc_core::sc_time lookahead() const { return lookahead_; }
+
+  uint64_t bursts = 0, bytes = 0, errors = 0;
+
+ private:
+  struct Slot {
+    tlm::tlm_generic_payload p;
+    AxiExt* ext = nullptr;
+    BusRequest* req = nullptr;
+    bool decided = false;
+  };
+  tlm::tlm_sync_enum nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
+  void decided(Slot* s, sc_core::sc_time done_at);
+
+  ClockDomain& dom_;
+  unsigned max_out_;
+  int master_;
+  sc_core::sc_time lookahead_;
+  std::vector<std::unique_ptr<Slot>> slots_;
+  std::vector<Slot*> free_;
+  std::deque<Slot*> unsent_;
+  std::vector<Slot*> done_;  // decided, sorted by done cycle (then issue order)
+  unsigned outstanding_ = 0;
+  unsigned undecided_ = 0;
+};
+
+class ClockDomain final : public sc_core::sc_module {
+ public:
+  SC_HAS_PROCESS(ClockDomain);
+  ClockDomain(sc_core::sc_module_name name, double mhz, unsigned quantum_cycles = 256);
+
+  CycleEngine& engine() { return eng_; }
+  double mhz() const { return mhz_; }
+  sc_core::sc_time period() const { return period_; }
+  // The first cycle whose edge is at or after time t.
+  uint64_t cycle_at(const sc_core::sc_time& t) const;
+  sc_core::sc_time time_of(uint64_t cycle) const { return period_ * static_cast<double>(cycle); }
+
+  TlmMasterPort& add_master(const std::string& name, unsigned max_outstanding, int master_id = -1);
+  // An interrupt output: probe() is sampled after every cycle; a change drives `out` at the
+  // time of that cycle.
+  void add_irq(std::function<bool()> probe, sc_core::sc_signal<bool>& out);
+  // Per-cycle trace hook (only called when tracing).
+  void add_trace_hook(std::function<void()> f) { trace_hooks_.push_back(std::move(f)); }
+  void set_tracing(bool on) { tracing_ = on; }
+  void set_quantum(unsigned q) { quantum_ = q ? q : 1; }
+
+  // An input from outside arrived (register write, stream beat from another domain).
+  void wake() { wake_ev_.notify(sc_core::SC_ZERO_TIME); }
+
+  uint64_t syncs = 0, active_cycles = 0, skipped_cycles = 0;
+  void register_stats(StatsRegistry& reg, const std::string& prefix) const;
+
+ private:
+  void run();
+  void sync_to(uint64_t cycle);
+  bool masters_busy() const;
+  void after_cycle(uint64_t c);
+
+  double mhz_;
+  sc_core::sc_time period_;
+  unsigned quantum_;
+  CycleEngine eng_;
+  std::vector<std::unique_ptr<TlmMasterPort>> masters_;
+  struct Irq {
+    std::function<bool()> probe;
+    sc_core::sc_signal<bool>* out;
+    bool last;
+  };
+  std::vector<Irq> irqs_;
+  std::vector<std::function<void()>> trace_hooks_;
+  sc_core::sc_event wake_ev_;
+  uint64_t last_sync_cycle_ = 0;
+  bool tracing_ = false;
+};
+
+}  // namespace zvp
