@@ -5,3 +5,4 @@ function(zvp_scenario name)
 endfunction()
 
 zvp_scenario(ddr_bw)
+zvp_scenario(dma_loopback zvp_ip_axi_dma_sc)

@@ -3,6 +3,7 @@
 // Each access costs the port's latency in its clock (read and write separately); an address
 // no slave claims answers DECERR (TLM_ADDRESS_ERROR_RESPONSE) and is reported.
 #pragma once
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -49,6 +50,12 @@ class GpInterconnect final : public sc_core::sc_module {
     windows_.push_back({base, size, name});
   }
   const GpParams& params() const { return p_; }
+  // The access reaches the slave after the request half of the round trip; the slave may
+  // consume that delay (wait) and the response half is added on the way back.
+  sc_core::sc_time request_latency(bool write) const { return period_ * double(req_cycles(write)); }
+  sc_core::sc_time min_request_latency() const {
+    return std::min(request_latency(true), request_latency(false));
+  }
   uint64_t accesses = 0, errors = 0;
 
  private:
@@ -56,24 +63,30 @@ class GpInterconnect final : public sc_core::sc_module {
     uint64_t base, size;
     std::string name;
   };
+  unsigned total_cycles(bool w) const { return w ? p_.write_latency_cycles : p_.read_latency_cycles; }
+  unsigned req_cycles(bool w) const { return (total_cycles(w) + 1) / 2; }
   void b_transport(tlm::tlm_generic_payload& p, sc_core::sc_time& d) {
     ++accesses;
     const uint64_t a = p.get_address();
-    d += period_ * double(p.is_write() ? p_.write_latency_cycles : p_.read_latency_cycles);
+    const bool w = p.is_write();
+    d += period_ * double(req_cycles(w));
+    const sc_core::sc_time resp = period_ * double(total_cycles(w) - req_cycles(w));
     for (size_t i = 0; i < windows_.size(); ++i) {
-      const Window& w = windows_[i];
-      if (a >= w.base && a + p.get_data_length() <= w.base + w.size) {
-        p.set_address(a - w.base);
+      const Window& win = windows_[i];
+      if (a >= win.base && a + p.get_data_length() <= win.base + win.size) {
+        p.set_address(a - win.base);
         m_axi[static_cast<int>(i)]->b_transport(p, d);
         p.set_address(a);
+        d += resp;
         return;
       }
     }
+    d += resp;
     ++errors;
     p.set_response_status(tlm::TLM_ADDRESS_ERROR_RESPONSE);
     char b[96];
     std::snprintf(b, sizeof b, "%s access at unmapped address 0x%08llx (DECERR)",
-                  p.is_write() ? "write" : "read", (unsigned long long)a);
+                  w ? "write" : "read", (unsigned long long)a);
     SC_REPORT_ERROR("zvp/gp", (std::string(name()) + ": " + b).c_str());
   }
 

@@ -86,6 +86,35 @@ void Hal::wait_irq(unsigned f2p) {
   wait_cycles(cpu_.p_.irq_latency_cycles);
 }
 
+double Hal::counts_per_second() const { return cpu_.p_.clock_mhz * 1e6 / 2.0; }
+
+static int f2p_of_gic(unsigned id) {
+  if (id >= 61 && id <= 68) return static_cast<int>(id - 61);
+  if (id >= 84 && id <= 91) return static_cast<int>(id - 84 + 8);
+  return -1;
+}
+
+bool Hal::gic_connect(unsigned id, void (*h)(void*), void* ref) {
+  int f = f2p_of_gic(id);
+  if (f < 0) return false;
+  cpu_.handlers_[f].fn = h;
+  cpu_.handlers_[f].ref = ref;
+  return true;
+}
+
+void Hal::gic_enable(unsigned id, bool on) {
+  int f = f2p_of_gic(id);
+  if (f < 0) return;
+  cpu_.handlers_[f].enabled = on;
+  cpu_.irq_ev_.notify(SC_ZERO_TIME);
+}
+
+void Hal::wfi() {
+  cpu_.main_ = Ps7Cpu::Activity::IrqWait;
+  sc_core::wait(cpu_.wfi_ev_);
+  cpu_.main_ = Ps7Cpu::Activity::Running;
+}
+
 void Hal::usleep(double us) { sc_core::wait(sc_time(us, sc_core::SC_US)); }
 
 void Hal::wait_cycles(double n) {
@@ -98,9 +127,13 @@ void Hal::compute(const InstrMix& m) {
   cpu_.st.instructions += m.instructions();
   const sc_time t0 = sc_core::sc_time_stamp();
   const sc_time t_compute = cpu_.period_ * cycles;
+  // No MMIO before the computation ends: the clock domains may run ahead until then.
+  cpu_.main_ = Ps7Cpu::Activity::TimedWait;
+  cpu_.main_until_ = t0 + t_compute;
   cpu_.dram_traffic(m.dram_read_bytes, m.dram_write_bytes);
   const sc_time spent = sc_core::sc_time_stamp() - t0;
   if (t_compute > spent) sc_core::wait(t_compute - spent);
+  cpu_.main_ = Ps7Cpu::Activity::Running;
 }
 
 uint64_t Hal::time_ticks() const {
@@ -121,6 +154,7 @@ Ps7Cpu::Ps7Cpu(sc_core::sc_module_name name, const CpuParams& p)
       period_(1e6 / p.clock_mhz, sc_core::SC_PS), hal_(*this) {
   m_ddr.register_nb_transport_bw(this, &Ps7Cpu::ddr_bw);
   SC_THREAD(run);
+  SC_THREAD(irq_dispatch);
   SC_METHOD(irq_monitor);
   for (auto& i : irq_f2p) sensitive << i;
   dont_initialize();
@@ -128,10 +162,67 @@ Ps7Cpu::Ps7Cpu(sc_core::sc_module_name name, const CpuParams& p)
 
 void Ps7Cpu::irq_monitor() { irq_ev_.notify(SC_ZERO_TIME); }
 
+void Ps7Cpu::timed_wait(const sc_time& d) {
+  main_ = Activity::TimedWait;
+  main_until_ = sc_core::sc_time_stamp() + d;
+  sc_core::wait(d);
+  main_ = Activity::Running;
+}
+
+sc_time Ps7Cpu::mmio_horizon(const sc_time& gp) const {
+  const sc_time now = sc_core::sc_time_stamp();
+  const sc_time irq_entry = period_ * p_.irq_latency_cycles;
+  const sc_time far = now + sc_time(1, sc_core::SC_SEC);
+  sc_time h = far;
+  switch (main_) {
+    case Activity::Off: break;
+    case Activity::Running: h = now; break;
+    case Activity::TimedWait: h = std::max(now, main_until_); break;
+    case Activity::IrqWait: h = now + irq_entry; break;
+  }
+  if (in_handler_) h = now;
+  else
+    for (const auto& x : handlers_)
+      if (x.enabled && x.fn) {
+        h = std::min(h, now + irq_entry);
+        break;
+      }
+  return h + gp;
+}
+
+void Ps7Cpu::irq_dispatch() {
+  while (true) {
+    bool ran = false;
+    for (unsigned f = 0; f < 16; ++f) {
+      Handler& h = handlers_[f];
+      const bool high = irq_f2p[f].read();
+      if (!high) h.served_high = false;
+      if (!h.enabled || !h.fn || !high || h.served_high) continue;
+      sc_core::wait(period_ * p_.irq_latency_cycles);
+      Hal* saved = g_current;
+      g_current = &hal_;
+      in_handler_ = true;
+      h.fn(h.ref);
+      in_handler_ = false;
+      g_current = saved;
+      ++st.irqs_handled;
+      h.served_high = irq_f2p[f].read();
+      ran = true;
+    }
+    if (ran) {
+      wfi_ev_.notify(SC_ZERO_TIME);
+      continue;
+    }
+    sc_core::wait(irq_ev_);
+  }
+}
+
 void Ps7Cpu::run() {
   if (!fw_) return;  // no firmware: the CPU stays in reset
   g_current = &hal_;
+  main_ = Activity::Running;
   fw_(hal_);
+  main_ = Activity::Off;
   g_current = nullptr;
   if (on_exit_) on_exit_();
   else sc_core::sc_stop();
@@ -236,6 +327,7 @@ void Ps7Cpu::register_stats(StatsRegistry& reg, const std::string& pre) const {
   reg.counter(pre + ".dram_write_bytes", &st.dram_write_bytes, "B", "cost-model writes beyond L2");
   reg.counter(pre + ".irq_waits", &st.irq_waits, "count", "interrupt waits");
   reg.counter(pre + ".cache_lines", &st.cache_lines, "lines", "lines cleaned or invalidated");
+  reg.counter(pre + ".irqs_handled", &st.irqs_handled, "count", "interrupt handlers run");
 }
 
 }  // namespace zvp

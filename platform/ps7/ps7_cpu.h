@@ -64,6 +64,14 @@ class Hal {
   uint64_t time_ticks() const;
   double now_s() const { return sc_core::sc_time_stamp().to_seconds(); }
 
+  double counts_per_second() const;
+  // GIC: a handler per interrupt ID (61-68, 84-91 for IRQ_F2P); handlers run in the CPU's
+  // interrupt context when an enabled line is high, after the entry latency.
+  bool gic_connect(unsigned id, void (*handler)(void*), void* ref);
+  void gic_enable(unsigned id, bool on);
+  // WFI: returns after the next interrupt handler has run.
+  void wfi();
+
   // Direct DRAM access for loading inputs before the measured part (a "JTAG download").
   void load_ddr(uint64_t addr, const void* src, uint64_t len);
   void read_ddr(uint64_t addr, void* dst, uint64_t len);
@@ -84,6 +92,9 @@ class Ps7Cpu final : public sc_core::sc_module {
   Ps7Cpu(sc_core::sc_module_name name, const CpuParams& p);
 
   void set_firmware(Firmware fw) { fw_ = std::move(fw); }
+  // Earliest time an MMIO access of this CPU (firmware or interrupt handler) could reach a PL
+  // slave, given the request latency of the GP path: the clock domains' input horizon.
+  sc_core::sc_time mmio_horizon(const sc_core::sc_time& gp_request_latency) const;
   // Called once the firmware returns (default: sc_stop()).
   void set_on_exit(std::function<void()> f) { on_exit_ = std::move(f); }
   const CpuParams& params() const { return p_; }
@@ -98,7 +109,7 @@ class Ps7Cpu final : public sc_core::sc_module {
     uint64_t mmio_reads = 0, mmio_writes = 0, mmio_errors = 0;
     uint64_t compute_cycles = 0, instructions = 0;
     uint64_t dram_read_bytes = 0, dram_write_bytes = 0;
-    uint64_t irq_waits = 0, cache_lines = 0;
+    uint64_t irq_waits = 0, cache_lines = 0, irqs_handled = 0;
   } st;
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 
@@ -109,6 +120,20 @@ class Ps7Cpu final : public sc_core::sc_module {
   void dram_traffic(uint64_t rd, uint64_t wr);  // returns when the lines are transferred
   tlm::tlm_sync_enum ddr_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
   void irq_monitor();
+  void irq_dispatch();
+  struct Handler {
+    void (*fn)(void*) = nullptr;
+    void* ref = nullptr;
+    bool enabled = false;
+    bool served_high = false;  // served while the line stayed high: wait for it to drop
+  };
+  std::array<Handler, 16> handlers_{};
+  sc_core::sc_event wfi_ev_;
+  enum class Activity { Off, Running, TimedWait, IrqWait };
+  Activity main_ = Activity::Off;
+  sc_core::sc_time main_until_;
+  bool in_handler_ = false;
+  void timed_wait(const sc_core::sc_time& d);  // main thread sleeps d, known in advance
 
   CpuParams p_;
   sc_core::sc_time period_;

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "platform/sc/clock_domain.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -71,6 +72,11 @@ sc_core::sc_time ZynqPs::lookahead(unsigned port) const {
   const AxiSlavePort& sp = port < 4 ? s_axi_hp[port] : s_axi_acp;
   return ddr.period() * double(p_.ddr.latency_cycles) +
          sp.period() * double(sp.params().resp_latency_cycles);
+}
+
+void ZynqPs::attach_domain(ClockDomain& dom) {
+  const sc_core::sc_time gp = m_axi_gp0.min_request_latency();
+  dom.set_input_horizon([this, gp] { return cpu.mmio_horizon(gp); });
 }
 
 void ZynqPs::register_stats(StatsRegistry& reg) const {

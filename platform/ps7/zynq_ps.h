@@ -49,6 +49,9 @@ class ZynqPs final : public sc_core::sc_module {
   // side of HP port i (ACP for i = 4): the clock domains' sync horizon.
   sc_core::sc_time lookahead(unsigned port) const;
 
+  // Makes `dom` safe for register accesses from the CPU (see ClockDomain::set_input_horizon).
+  void attach_domain(class ClockDomain& dom);
+
   void register_stats(StatsRegistry& reg) const;
   void trace(sc_core::sc_trace_file* tf);
 

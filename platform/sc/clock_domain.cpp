@@ -124,6 +124,20 @@ void ClockDomain::add_irq(std::function<bool()> probe, sc_core::sc_signal<bool>&
   irqs_.push_back(Irq{std::move(probe), &out, false});
 }
 
+uint64_t ClockDomain::add_barrier(const sc_time& t) {
+  uint64_t c = std::max(cycle_at(t), eng_.cycle());  // never in the domain's past
+  barriers_.insert(c);
+  wake_ev_.notify(time_of(c) - sc_core::sc_time_stamp());
+  return c;
+}
+
+void ClockDomain::release_barrier(uint64_t c) {
+  auto it = barriers_.find(c);
+  if (it != barriers_.end()) barriers_.erase(it);
+  barrier_ev_.notify(SC_ZERO_TIME);
+  wake_ev_.notify(SC_ZERO_TIME);  // a sleeping domain re-evaluates what the access changed
+}
+
 bool ClockDomain::masters_busy() const {
   for (const auto& m : masters_)
     if (m->outstanding() > 0) return true;
@@ -163,6 +177,18 @@ void ClockDomain::run() {
   while (true) {
     const sc_time now = sc_core::sc_time_stamp();
     uint64_t c = eng_.cycle();
+    if (!barriers_.empty() && *barriers_.begin() <= c) {
+      // A register access lands on this cycle: be there, and let it happen first.
+      const sc_time tc = time_of(c);
+      if (tc > now) {
+        wait(tc - now);
+        ++syncs;
+        last_sync_cycle_ = c;
+      } else {
+        wait(barrier_ev_);
+      }
+      continue;
+    }
     const bool idle = eng_.all_idle();
     if (idle && !masters_busy()) {
       wait(wake_ev_);
@@ -197,7 +223,8 @@ void ClockDomain::run() {
     }
     const sc_time tc = time_of(c);
     if (tc > now) {
-      bool need = tracing_ || c - last_sync_cycle_ >= quantum_ || (bounded && tc >= horizon);
+      bool need = tracing_ || c - last_sync_cycle_ >= quantum_ || (bounded && tc >= horizon) ||
+                  (input_horizon_ && tc >= input_horizon_());
       if (need) {
         wait(tc - now);
         ++syncs;

@@ -12,10 +12,13 @@
 //  - every cycle when tracing, so the VCD shows each cycle at its time.
 // Completions announced ahead of time are delivered in the cycle whose edge follows them, so
 // the cycle at which every beat and burst completes does not depend on when syncs happen.
+//  - a cycle at or beyond the input horizon (the earliest time an MMIO access could arrive),
+//    and a cycle with a pending register access (a barrier) until the access is done.
 // When every core is idle and nothing is in flight, the domain sleeps until wake().
 #pragma once
 #include <deque>
 #include <functional>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
@@ -105,6 +108,14 @@ class ClockDomain final : public sc_core::sc_module {
   // An input from outside arrived (register write, stream beat from another domain).
   void wake() { wake_ev_.notify(sc_core::SC_ZERO_TIME); }
 
+  // Register accesses: an access arriving at time t takes effect at cycle cycle_at(t); the
+  // domain stops before that cycle until release_barrier(). Returns the cycle.
+  uint64_t add_barrier(const sc_core::sc_time& t);
+  void release_barrier(uint64_t cycle);
+  // Earliest time an access from outside (MMIO) could arrive: the domain never runs ahead of
+  // it. Without one, the domain runs ahead freely (bounded by the quantum).
+  void set_input_horizon(std::function<sc_core::sc_time()> f) { input_horizon_ = std::move(f); }
+
   uint64_t syncs = 0, active_cycles = 0, skipped_cycles = 0;
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 
@@ -126,7 +137,9 @@ class ClockDomain final : public sc_core::sc_module {
   };
   std::vector<Irq> irqs_;
   std::vector<std::function<void()>> trace_hooks_;
-  sc_core::sc_event wake_ev_;
+  sc_core::sc_event wake_ev_, barrier_ev_;
+  std::multiset<uint64_t> barriers_;
+  std::function<sc_core::sc_time()> input_horizon_;
   uint64_t last_sync_cycle_ = 0;
   bool tracing_ = false;
 };

@@ -1,7 +1,13 @@
 // AXI4-Lite slave of an IP shell: maps 32-bit accesses onto the core's RegBank. Unknown or
 // unaligned offsets and accesses wider than 32 bits answer TLM_ADDRESS_ERROR_RESPONSE and are
-// reported. Every access costs `latency` (the slave's handshake), and a write wakes the IP's
-// clock domain.
+// reported. Every access costs `latency` (the slave's handshake).
+//
+// The access takes effect exactly at the first clock edge of the IP's domain at or after its
+// arrival (the caller's time plus the delay it brings): the target announces that cycle to
+// the domain as a barrier the domain may not pass, waits until that edge, accesses the
+// registers and releases the barrier. A read sees the state before that edge's tick, a write
+// is seen by it. This needs the domain to run ahead of the kernel by less than the request
+// latency of the path, which ClockDomain::set_input_horizon() guarantees.
 #pragma once
 #include <cstdio>
 #include <cstring>
@@ -29,6 +35,19 @@ class RegTarget final : public sc_core::sc_module {
  private:
   void b_transport(tlm::tlm_generic_payload& p, sc_core::sc_time& d) {
     d += latency_;
+    uint64_t barrier = 0;
+    if (dom_) {
+      const sc_core::sc_time now = sc_core::sc_time_stamp();
+      barrier = dom_->add_barrier(now + d);
+      const sc_core::sc_time at = dom_->time_of(barrier);
+      if (at > now) wait(at - now);
+      d = sc_core::SC_ZERO_TIME;
+    }
+    access(p);
+    if (dom_) dom_->release_barrier(barrier);
+  }
+
+  void access(tlm::tlm_generic_payload& p) {
     const uint64_t off = p.get_address();
     const unsigned len = p.get_data_length();
     uint8_t* data = p.get_data_ptr();
@@ -47,7 +66,6 @@ class RegTarget final : public sc_core::sc_module {
           if (be[i]) strobe |= 1u << i;
       }
       st = regs_.write(static_cast<uint32_t>(off), v, strobe);
-      if (dom_) dom_->wake();
     } else {
       st = regs_.read(static_cast<uint32_t>(off), v);
       std::memcpy(data, &v, 4);
