@@ -37,7 +37,7 @@ inline void GpParams::read(Config& c, const std::string& s) {
 class GpInterconnect final : public sc_core::sc_module {
  public:
   tlm_utils::simple_target_socket<GpInterconnect> s_axi;  // from the CPU
-  tlm_utils::multi_passthrough_initiator_socket<GpInterconnect> m_axi;  // to PL slaves
+  tlm_utils::multi_passthrough_initiator_socket_optional<GpInterconnect> m_axi;  // to PL slaves
 
   GpInterconnect(sc_core::sc_module_name name, const GpParams& p) : sc_module(name), p_(p) {
     s_axi.register_b_transport(this, &GpInterconnect::b_transport);
