@@ -12,6 +12,13 @@ add_compile_options(-Wall -Wextra)
 
 include(cmake/Deps.cmake)
 
+option(ZVP_BUILD_TESTS "Build the test suite" ON)
+if(ZVP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
 # Pure C++ simulation core (no SystemC): cycle engine, streams, stats, config.
 add_subdirectory(platform)
 
@@ -36,8 +43,6 @@ if(ZVP_FIRMWARE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/CMakeLists.txt)
 endif()
 add_subdirectory(scenarios)
 
-option(ZVP_BUILD_TESTS "Build the test suite" ON)
 if(ZVP_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

@@ -7,6 +7,7 @@ add_library(zvp_platform STATIC
   ps7/zynq_ps.cpp
   ps7/ps7_cpu.cpp
   sc/clock_domain.cpp
+  sc/axis_cdc.cpp
   sc/traffic_gen.cpp
   sc/scenario.cpp)
 target_include_directories(zvp_platform PUBLIC ${CMAKE_SOURCE_DIR})

@@ -136,6 +136,18 @@ void ClockDomain::release_barrier(uint64_t c) {
   if (it != barriers_.end()) barriers_.erase(it);
   barrier_ev_.notify(SC_ZERO_TIME);
   wake_ev_.notify(SC_ZERO_TIME);  // a sleeping domain re-evaluates what the access changed
+  tick_once_ = true;              // the cores see the access in that cycle even if idle
+}
+
+void ClockDomain::wake_at(const sc_time& t) {
+  const sc_time now = sc_core::sc_time_stamp();
+  wake_ev_.notify(t > now ? t - now : SC_ZERO_TIME);
+}
+
+sc_time ClockDomain::local_time() const {
+  const sc_time now = sc_core::sc_time_stamp();
+  const sc_time t = time_of(eng_.cycle());
+  return sleeping_ && now > t ? now : t;
 }
 
 bool ClockDomain::masters_busy() const {
@@ -189,9 +201,11 @@ void ClockDomain::run() {
       }
       continue;
     }
-    const bool idle = eng_.all_idle();
+    const bool idle = eng_.all_idle() && !tick_once_;
     if (idle && !masters_busy()) {
+      sleeping_ = true;
       wait(wake_ev_);
+      sleeping_ = false;
       uint64_t cn = cycle_at(sc_core::sc_time_stamp());
       if (cn > eng_.cycle()) {
         skipped_cycles += cn - eng_.cycle();
@@ -223,8 +237,8 @@ void ClockDomain::run() {
     }
     const sc_time tc = time_of(c);
     if (tc > now) {
-      bool need = tracing_ || c - last_sync_cycle_ >= quantum_ || (bounded && tc >= horizon) ||
-                  (input_horizon_ && tc >= input_horizon_());
+      bool need = tracing_ || c - last_sync_cycle_ >= quantum_ || (bounded && tc >= horizon);
+      for (size_t i = 0; !need && i < horizons_.size(); ++i) need = tc >= horizons_[i]();
       if (need) {
         wait(tc - now);
         ++syncs;
@@ -233,6 +247,7 @@ void ClockDomain::run() {
       }
     }
     eng_.step();
+    tick_once_ = false;
     ++active_cycles;
     after_cycle(c);
   }

@@ -114,7 +114,14 @@ class ClockDomain final : public sc_core::sc_module {
   void release_barrier(uint64_t cycle);
   // Earliest time an access from outside (MMIO) could arrive: the domain never runs ahead of
   // it. Without one, the domain runs ahead freely (bounded by the quantum).
-  void set_input_horizon(std::function<sc_core::sc_time()> f) { input_horizon_ = std::move(f); }
+  void set_input_horizon(std::function<sc_core::sc_time()> f) { add_horizon(std::move(f)); }
+  // Any bound of that kind (e.g. a clock converter's: the other domain's progress).
+  void add_horizon(std::function<sc_core::sc_time()> f) { horizons_.push_back(std::move(f)); }
+  // Schedules a re-evaluation at time t (an input becomes visible then).
+  void wake_at(const sc_core::sc_time& t);
+  // The time up to which this domain has simulated (the kernel time while it sleeps).
+  sc_core::sc_time local_time() const;
+  bool sleeping() const { return sleeping_; }
 
   uint64_t syncs = 0, active_cycles = 0, skipped_cycles = 0;
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
@@ -139,7 +146,9 @@ class ClockDomain final : public sc_core::sc_module {
   std::vector<std::function<void()>> trace_hooks_;
   sc_core::sc_event wake_ev_, barrier_ev_;
   std::multiset<uint64_t> barriers_;
-  std::function<sc_core::sc_time()> input_horizon_;
+  std::vector<std::function<sc_core::sc_time()>> horizons_;
+  bool sleeping_ = false;
+  bool tick_once_ = false;
   uint64_t last_sync_cycle_ = 0;
   bool tracing_ = false;
 };
