@@ -14,9 +14,40 @@ namespace zvp {
 
 namespace po = boost::program_options;
 
-void Config::load_file(const std::string& path) {
+void Config::load_file(const std::string& path) { load_file(path, 0); }
+
+void Config::load_file(const std::string& path, int depth) {
+  if (depth > 8) throw ConfigError("config file '" + path + "': includes nested too deeply");
   std::ifstream in(path);
   if (!in) throw ConfigError("config file '" + path + "': cannot be opened");
+  // "include = other.ini" lines before the first section load another file first (its path
+  // relative to this one); this file's keys then win.
+  {
+    std::string line;
+    std::vector<std::string> includes;
+    while (std::getline(in, line)) {
+      auto b = line.find_first_not_of(" \t\r");
+      if (b == std::string::npos || line[b] == '#' || line[b] == ';') continue;
+      if (line[b] == '[') break;
+      auto eq = line.find('=');
+      std::string k = line.substr(b, eq == std::string::npos ? std::string::npos : eq - b);
+      k.erase(k.find_last_not_of(" \t\r") + 1);
+      if (k != "include" || eq == std::string::npos)
+        throw ConfigError("config file '" + path + "': '" + line.substr(b) +
+                          "' is outside any [section] (only include = FILE is allowed there)");
+      std::string f = line.substr(eq + 1);
+      f.erase(0, f.find_first_not_of(" \t"));
+      f.erase(f.find_last_not_of(" \t\r") + 1);
+      if (f.empty() || f[0] != '/') {
+        auto slash = path.rfind('/');
+        if (slash != std::string::npos) f = path.substr(0, slash + 1) + f;
+      }
+      includes.push_back(f);
+    }
+    for (const auto& f : includes) load_file(f, depth + 1);
+    in.clear();
+    in.seekg(0);
+  }
   po::options_description none;
   po::parsed_options parsed(&none);
   try {
@@ -26,6 +57,7 @@ void Config::load_file(const std::string& path) {
   }
   std::map<std::string, int> seen;
   for (const auto& opt : parsed.options) {
+    if (opt.string_key == "include") continue;
     if (opt.string_key.find('.') == std::string::npos)
       throw ConfigError("config file '" + path + "': key '" + opt.string_key +
                         "' is outside any [section]");

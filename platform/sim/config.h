@@ -62,6 +62,7 @@ class Config {
     std::string accepted;
     bool given;
   };
+  void load_file(const std::string& path, int depth);
   const Raw* raw(const std::string& key) const;
   [[noreturn]] void bad(const std::string& key, const Raw& r, const std::string& accepted) const;
   void record(const std::string& key, const std::string& value, const std::string& accepted,

@@ -1,0 +1,316 @@
+// reproduce: runs the scenario configs that back each published figure of the thesis and
+// prints id | system | metric | paper | simulated | error % | calibrated/predicted.
+//
+//   reproduce [--only ID,ID,...] [--json FILE] [--md FILE] [--jobs N] [--quiet]
+//
+// The figures are the project's copy in scenarios/paper_targets.csv; scenarios/reproduce.csv
+// says which scenario run and metric reproduce each. Every scenario runs in a child process.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool q = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    char c = line[i];
+    if (q) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cur += '"', ++i;
+      else if (c == '"') q = false;
+      else cur += c;
+    } else if (c == '"') {
+      q = true;
+    } else if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open '" + path + "'");
+  std::vector<std::map<std::string, std::string>> rows;
+  std::vector<std::string> head;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    auto f = split_csv(line);
+    if (head.empty()) {
+      head = f;
+      continue;
+    }
+    std::map<std::string, std::string> r;
+    for (size_t i = 0; i < head.size(); ++i) r[head[i]] = i < f.size() ? f[i] : "";
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+bool parse_number(const std::string& s, double& v) {
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end && *end == '\0';
+}
+
+std::string self_dir() {
+  char buf[4096];
+  ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  buf[n] = 0;
+  std::string p(buf);
+  return p.substr(0, p.rfind('/'));
+}
+
+struct Run {
+  std::string binary, config, args;
+  std::string json_path, log_path;
+  pid_t pid = 0;
+  int status = -1;
+  nlohmann::json report;
+};
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << std::setprecision(4) << v;
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::set<std::string> only;
+  std::string json_out, md_out;
+  int jobs = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    auto need = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "reproduce: option " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--only") {
+      std::stringstream ss(need());
+      std::string id;
+      while (std::getline(ss, id, ','))
+        if (!id.empty()) only.insert(id);
+    } else if (a == "--json") {
+      json_out = need();
+    } else if (a == "--md") {
+      md_out = need();
+    } else if (a == "--jobs") {
+      std::string v = need();
+      char* end = nullptr;
+      long n = std::strtol(v.c_str(), &end, 10);
+      if (v.empty() || *end || n < 1 || n > 64) {
+        std::cerr << "reproduce: --jobs '" << v << "': accepted an integer in [1, 64]\n";
+        return 2;
+      }
+      jobs = static_cast<int>(n);
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (a == "--help" || a == "-h") {
+      std::cout << "usage: reproduce [--only ID,ID,...] [--json FILE] [--md FILE] [--jobs N] [--quiet]\n";
+      return 0;
+    } else {
+      std::cerr << "reproduce: unknown option '" << a << "' (see --help)\n";
+      return 2;
+    }
+  }
+  const std::string src = ZVP_SOURCE_DIR;
+  std::vector<std::map<std::string, std::string>> targets, how;
+  try {
+    targets = read_csv(src + "/scenarios/paper_targets.csv");
+    how = read_csv(src + "/scenarios/reproduce.csv");
+  } catch (const std::exception& e) {
+    std::cerr << "reproduce: " << e.what() << "\n";
+    return 2;
+  }
+  std::set<std::string> known;
+  for (auto& t : targets) known.insert(t["id"]);
+  for (auto& id : only)
+    if (!known.count(id)) {
+      std::cerr << "reproduce: --only: unknown figure id '" << id << "'\n";
+      return 2;
+    }
+  std::map<std::string, std::map<std::string, std::string>> how_by_id;
+  for (auto& h : how) how_by_id[h["id"]] = h;
+
+  // One run per distinct (binary, config, args).
+  std::vector<Run> runs;
+  std::map<std::string, size_t> run_of;
+  char tmpl[] = "/tmp/zvp_reproduce_XXXXXX";
+  if (!mkdtemp(tmpl)) {
+    std::cerr << "reproduce: cannot create a temporary directory\n";
+    return 1;
+  }
+  const std::string tmp = tmpl, bindir = self_dir();
+  for (auto& t : targets) {
+    if (!only.empty() && !only.count(t["id"])) continue;
+    auto it = how_by_id.find(t["id"]);
+    if (it == how_by_id.end()) continue;
+    auto& h = it->second;
+    std::string key = h["binary"] + "|" + h["config"] + "|" + h["args"];
+    if (run_of.count(key)) continue;
+    Run r;
+    r.binary = h["binary"];
+    r.config = h["config"];
+    r.args = h["args"];
+    r.json_path = tmp + "/r" + std::to_string(runs.size()) + ".json";
+    r.log_path = tmp + "/r" + std::to_string(runs.size()) + ".log";
+    run_of[key] = runs.size();
+    runs.push_back(r);
+  }
+  size_t next = 0, running = 0, done = 0;
+  std::map<pid_t, size_t> by_pid;
+  while (done < runs.size()) {
+    while (running < static_cast<size_t>(jobs) && next < runs.size()) {
+      Run& r = runs[next];
+      std::vector<std::string> args = {bindir + "/" + r.binary};
+      if (!r.config.empty()) args.insert(args.end(), {"--config", src + "/scenarios/configs/" + r.config});
+      std::stringstream ss(r.args);
+      std::string w;
+      while (ss >> w) args.push_back(w);
+      args.insert(args.end(), {"--json", r.json_path, "--quiet"});
+      pid_t pid = fork();
+      if (pid == 0) {
+        if (!std::freopen(r.log_path.c_str(), "w", stdout) ||
+            !std::freopen(r.log_path.c_str(), "a", stderr))
+          _exit(127);
+        std::vector<char*> cargs;
+        for (auto& s : args) cargs.push_back(const_cast<char*>(s.c_str()));
+        cargs.push_back(nullptr);
+        execv(cargs[0], cargs.data());
+        _exit(127);
+      }
+      by_pid[pid] = next++;
+      ++running;
+    }
+    int st = 0;
+    pid_t pid = wait(&st);
+    if (pid < 0) break;
+    auto it = by_pid.find(pid);
+    if (it == by_pid.end()) continue;
+    Run& r = runs[it->second];
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    if (r.status == 0) {
+      std::ifstream in(r.json_path);
+      try {
+        in >> r.report;
+      } catch (const std::exception&) {
+        r.status = 1;
+      }
+    }
+    --running;
+    ++done;
+    if (!quiet && isatty(2))
+      std::fprintf(stderr, "\rreproduce: %zu/%zu scenario runs done\033[K", done, runs.size());
+  }
+  if (!quiet && isatty(2)) std::fprintf(stderr, "\n");
+
+  nlohmann::json rows = nlohmann::json::array();
+  int failed = 0;
+  for (auto& t : targets) {
+    if (!only.empty() && !only.count(t["id"])) continue;
+    nlohmann::json row;
+    row["id"] = t["id"];
+    row["system"] = t["system"];
+    row["metric"] = t["metric"];
+    row["unit"] = t["unit"];
+    double pv = 0;
+    bool numeric = parse_number(t["paper_value"], pv);
+    row["paper"] = numeric ? nlohmann::json(pv) : nlohmann::json(t["paper_value"]);
+    row["simulated"] = nullptr;
+    row["error_pct"] = nullptr;
+    auto it = how_by_id.find(t["id"]);
+    if (it == how_by_id.end()) {
+      row["basis"] = "not modelled";
+    } else {
+      auto& h = it->second;
+      Run& r = runs[run_of[h["binary"] + "|" + h["config"] + "|" + h["args"]]];
+      row["basis"] = h["basis"];
+      row["config"] = h["config"];
+      if (r.status != 0) {
+        ++failed;
+        std::ifstream log(r.log_path);
+        std::string line, last;
+        while (std::getline(log, line))
+          if (!line.empty()) last = line;
+        row["detail"] = "scenario failed (exit " + std::to_string(r.status) + "): " + last;
+      } else {
+        const std::string m = h["metric"];
+        if (m.rfind("detail:", 0) == 0) {
+          auto& d = r.report["details"];
+          std::string k = m.substr(7);
+          row["detail"] = d.contains(k) ? d[k].get<std::string>() : std::string("missing detail ") + k;
+        } else if (r.report["metrics"].contains(m)) {
+          double scale = 1;
+          if (!h["scale"].empty()) parse_number(h["scale"], scale);
+          double v = r.report["metrics"][m].get<double>() * scale;
+          row["simulated"] = v;
+          if (numeric && pv != 0) row["error_pct"] = (v - pv) / pv * 100.0;
+          if (r.report.contains("details") && r.report["details"].contains(t["id"]))
+            row["detail"] = r.report["details"][t["id"]];
+        } else {
+          ++failed;
+          row["detail"] = "metric '" + m + "' missing from the report";
+        }
+      }
+    }
+    rows.push_back(row);
+  }
+  // Table.
+  auto cell = [](const nlohmann::json& v) -> std::string {
+    if (v.is_null()) return "-";
+    if (v.is_number()) return fmt(v.get<double>());
+    return v.get<std::string>();
+  };
+  std::ostringstream md;
+  md << "| id | system | metric | paper | simulated | error % | basis |\n|---|---|---|---|---|---|---|\n";
+  std::printf("%-4s %-12s %-28s %-22s %-22s %9s  %s\n", "id", "system", "metric", "paper",
+              "simulated", "error %", "basis");
+  for (auto& r : rows) {
+    std::string sim = cell(r["simulated"]);
+    if (r["simulated"].is_null() && r.contains("detail")) sim = r["detail"].get<std::string>();
+    std::string err = r["error_pct"].is_null() ? "-" : fmt(r["error_pct"].get<double>());
+    std::string paper = cell(r["paper"]) + " " + r["unit"].get<std::string>();
+    std::printf("%-4s %-12s %-28s %-22s %-22s %9s  %s\n", r["id"].get<std::string>().c_str(),
+                r["system"].get<std::string>().c_str(), r["metric"].get<std::string>().c_str(),
+                paper.c_str(), sim.c_str(), err.c_str(), r["basis"].get<std::string>().c_str());
+    md << "| " << r["id"].get<std::string>() << " | " << r["system"].get<std::string>() << " | "
+       << r["metric"].get<std::string>() << " | " << paper << " | " << sim << " | " << err
+       << " | " << r["basis"].get<std::string>() << " |\n";
+  }
+  if (!json_out.empty()) {
+    std::ofstream o(json_out);
+    o << nlohmann::json{{"rows", rows}}.dump(2) << "\n";
+  }
+  if (!md_out.empty()) std::ofstream(md_out) << md.str();
+  std::string rm = "rm -rf '" + tmp + "'";
+  if (std::system(rm.c_str()) != 0) {
+  }
+  return failed ? 1 : 0;
+}
