@@ -5,6 +5,12 @@ function(zvp_scenario name)
 endfunction()
 
 zvp_scenario(ddr_bw)
+
+# Each system adds its binaries in scenarios/<system>.cmake.
+file(GLOB _scenario_cmake ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
+foreach(_f ${_scenario_cmake})
+  include(${_f})
+endforeach()
 zvp_scenario(dma_loopback zvp_ip_axi_dma_sc)
 
 # The paper reproduction driver: plain C++, runs the scenario binaries as child processes.

@@ -145,6 +145,19 @@ int main(int argc, char** argv) {
   try {
     targets = read_csv(src + "/scenarios/paper_targets.csv");
     how = read_csv(src + "/scenarios/reproduce.csv");
+    // One file per system may add rows: scenarios/reproduce.d/*.csv (same columns).
+    std::vector<std::string> extra;
+    if (FILE* ls = popen(("ls " + src + "/scenarios/reproduce.d/*.csv 2>/dev/null").c_str(), "r")) {
+      char line[4096];
+      while (std::fgets(line, sizeof line, ls)) {
+        std::string f(line);
+        while (!f.empty() && (f.back() == '\n' || f.back() == '\r')) f.pop_back();
+        if (!f.empty()) extra.push_back(f);
+      }
+      pclose(ls);
+    }
+    for (const auto& f : extra)
+      for (auto& r : read_csv(f)) how.push_back(r);
   } catch (const std::exception& e) {
     std::cerr << "reproduce: " << e.what() << "\n";
     return 2;
