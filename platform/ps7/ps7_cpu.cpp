@@ -289,6 +289,7 @@ void Ps7Cpu::dram_traffic(uint64_t rd, uint64_t wr) {
         ++it;
       }
     }
+    if (nrd + nwr == 0 && in_flight == 0) break;
     if (nrd + nwr > 0 && in_flight < line_pool_.size()) {
       int idx = 0;
       while (busy[idx]) ++idx;

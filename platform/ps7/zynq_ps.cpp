@@ -27,7 +27,10 @@ void ZynqParams::read(Config& c) {
     h.max_beats = mp ? 256 : 16;
     h.base = mp ? 0 : 0x00080000;
     h.size = mp ? (2ull << 30) : 0x3FF80000;
-    if (mp) h.clock_mhz = 200.0;
+    if (mp) {
+      h.clock_mhz = 200.0;
+      h.rd_fifo_beats = h.wr_fifo_beats = 256;  // one full AXI4 burst
+    }
   }
   acp = hp[0];
   acp.data_bits = mp ? 128 : 64;
