@@ -1,0 +1,537 @@
+// Reconfigurable CNN accelerator core: thesis section 5.4.1 (Figures 5.14, 5.15, 5.16, Table 5.3).
+#include "ip/cnn_reconf/cnn_reconf_core.h"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "ip/cnn_simd/cnn_ref.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+namespace r = cnn_reconf_regs;
+namespace cr = cnn_reconf;
+
+namespace {
+[[noreturn]] void bad(const std::string& what, unsigned v, const std::string& accepted) {
+  throw std::invalid_argument("cnn_reconf: " + what + " = " + std::to_string(v) + ", accepted " +
+                              accepted);
+}
+constexpr unsigned kLsbWordBytes = 16;       // 128-bit Line Shift Buffer word
+constexpr unsigned kOfmapsStoreLatency = 2;  // partial-sum memory read + accumulator DSP
+constexpr unsigned kReluLatency = 1;         // ReLU + quantization register
+constexpr unsigned kBankSlots = cr::kConvMacs * cr::kSlotStride;
+unsigned ceil_div(uint64_t a, uint64_t b) { return static_cast<unsigned>((a + b - 1) / b); }
+}  // namespace
+
+// ---- configuration ----
+
+unsigned CnnReconfConfig::dsps() const {
+  return t_n * (cr::kConvMacs * cr::kDspsPerConvMac + cr::kFinalChainDsps + 1);
+}
+
+void CnnReconfConfig::validate() const {
+  if (t_n < 1 || t_n > 8) bad("t_n", t_n, "1..8 (one byte per CE in the 64-bit ofmap stream)");
+  if (k_max < 1 || k_max > 7) bad("k_max", k_max, "1..7 (the RegArray holds 7x7 words)");
+  if (w_max < k_max || w_max > 4096) bad("w_max", w_max, "k_max..4096");
+  if (h_max < 1 || h_max > 4096) bad("h_max", h_max, "1..4096");
+}
+
+unsigned CnnReconfLayer::tm() const { return cr::tm_for(k < 1 || k > 7 ? 3 : k); }
+
+void CnnReconfLayer::validate(const CnnReconfConfig& c) const {
+  if (k < 1 || k > c.k_max) bad("K", k, "1.." + std::to_string(c.k_max) + " (K_MAX)");
+  if (m < 1 || m > 65535) bad("M", m, "1..65535");
+  if (n < c.t_n || n % c.t_n || n > 65535)
+    bad("N", n, "multiples of T_N = " + std::to_string(c.t_n));
+  if (stride != 1 && stride != 2) bad("stride", stride, "1 or 2");
+  if (pad > (k - 1) / 2) bad("pad", pad, "0.." + std::to_string((k - 1) / 2) + " (floor((K-1)/2))");
+  if (w < k || w > c.w_max)
+    bad("W", w,
+        std::to_string(k) + "..W_MAX = " + std::to_string(c.w_max) +
+            " (Line Shift Buffer depth W-K >= 0)");
+  if (h < k || h > c.h_max) bad("H", h, std::to_string(k) + "..H_MAX = " + std::to_string(c.h_max));
+  if (shift > 31) bad("shift", shift, "0..31");
+}
+
+// ---- Table 5.3 ----
+
+LineBufferBram reconf_line_buffer_bram(unsigned k, unsigned w, unsigned k_max) {
+  LineBufferBram b;
+  if (k >= 2 && w >= k) b.bits = uint64_t{k - 1} * (w - k) * cr::tm_for(k) * 8;
+  unsigned word_bits = 0;
+  for (unsigned kk = 2; kk <= k_max; ++kk)
+    word_bits = std::max(word_bits, (kk - 1) * cr::tm_for(kk) * 8);
+  const unsigned depth = w >= 2 ? w - 2 : 0;  // K = 2 emulates the deepest lines
+  if (word_bits && depth) b.units18 = ceil_div(word_bits, 36) * ceil_div(depth, 512);
+  return b;
+}
+
+LineBufferBram traditional_line_buffer_bram(unsigned k, unsigned w) {
+  LineBufferBram b;
+  if (k < 2 || w <= k) return b;
+  const unsigned width = cr::tm_for(k) * 8, depth = w - k;
+  b.bits = uint64_t{k - 1} * depth * width;
+  b.units18 = (k - 1) * ceil_div(width, 18) * ceil_div(depth, 1024);
+  return b;
+}
+
+unsigned regarray_registers_used(unsigned k) { return k * k * cr::tm_for(k) / 2; }
+
+// ---- core ----
+
+CnnReconfCore::CnnReconfCore(const CnnReconfConfig& cfg, AxisFifo& s_axis_ifmap,
+                             AxisFifo& s_axis_kernel, AxisFifo& m_axis_ofmap)
+    : cfg_(cfg), in_(s_axis_ifmap), kin_(s_axis_kernel), out_(m_axis_ofmap), regs_("cnn_reconf") {
+  cfg_.validate();
+  if (in_.width_bytes() != 8) bad("s_axis_ifmap width (bytes)", in_.width_bytes(), "8");
+  if (kin_.width_bytes() != 8) bad("s_axis_kernel width (bytes)", kin_.width_bytes(), "8");
+  if (out_.width_bytes() != 8) bad("m_axis_ofmap width (bytes)", out_.width_bytes(), "8");
+  lsb_.assign(static_cast<size_t>(cfg_.w_max) * kLsbWordBytes, 0);
+  ofm_.assign(static_cast<size_t>(cfg_.h_max) * cfg_.w_max * cfg_.t_n, 0);
+  pool_line_.assign(static_cast<size_t>(cfg_.w_max) * cfg_.t_n, 0);
+  for (auto& b : kbank_) b.assign(static_cast<size_t>(cfg_.t_n) * kBankSlots, 0);
+
+  regs_.add(r::kCtrl, {"CTRL", 0, r::kCtrlIrqEn | r::kCtrlStart, 0,
+                       [this](uint32_t stored, uint32_t) {
+                         if (stored & r::kCtrlStart) {
+                           start_pending_ = true;
+                           regs_.clear_bits(r::kCtrl, r::kCtrlStart);
+                         }
+                       },
+                       nullptr});
+  regs_.add(r::kStatus, {"STATUS", 0, 0, r::kStatusDone | r::kStatusErr, nullptr, nullptr});
+  regs_.add(r::kM, {"M", 8, 0xFFFF, 0, nullptr, nullptr});
+  regs_.add(r::kN, {"N", 8, 0xFFFF, 0, nullptr, nullptr});
+  regs_.add(r::kH, {"H", 12, 0xFFFF, 0, nullptr, nullptr});
+  regs_.add(r::kW, {"W", 12, 0xFFFF, 0, nullptr, nullptr});
+  regs_.add(r::kK, {"K", 3, 0xF, 0, nullptr, nullptr});
+  regs_.add(r::kStride, {"STRIDE", 1, 0x3, 0, nullptr, nullptr});
+  regs_.add(r::kPad, {"PAD", 1, 0x7, 0, nullptr, nullptr});
+  regs_.add(r::kPool, {"POOL", 0, 0x1, 0, nullptr, nullptr});
+  regs_.add(r::kShift, {"SHIFT", 8, 0x1F, 0, nullptr, nullptr});
+  regs_.add(r::kTm, {"TM", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kSteps, {"STEPS", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kOutH, {"OUT_H", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kOutW, {"OUT_W", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kCycles, {"CYCLES", 0, 0, 0, nullptr, nullptr});
+  regs_.add(r::kHwConfig,
+            {"HWCONFIG", cfg_.t_n | cfg_.k_max << 8 | cfg_.w_max << 16, 0, 0, nullptr, nullptr});
+}
+
+bool CnnReconfCore::irq() const {
+  return (regs_.get(r::kCtrl) & r::kCtrlIrqEn) &&
+         (regs_.get(r::kStatus) & (r::kStatusDone | r::kStatusErr));
+}
+
+bool CnnReconfCore::done() const { return (regs_.get(r::kStatus) & r::kStatusDone) != 0; }
+
+void CnnReconfCore::start(const CnnReconfLayer& l) {
+  l.validate(cfg_);
+  regs_.write(r::kM, l.m);
+  regs_.write(r::kN, l.n);
+  regs_.write(r::kH, l.h);
+  regs_.write(r::kW, l.w);
+  regs_.write(r::kK, l.k);
+  regs_.write(r::kStride, l.stride);
+  regs_.write(r::kPad, l.pad);
+  regs_.write(r::kPool, l.pool ? r::kPoolMax2x2 : r::kPoolNone);
+  regs_.write(r::kShift, l.shift);
+  regs_.write(r::kCtrl, regs_.get(r::kCtrl) | r::kCtrlStart);
+}
+
+void CnnReconfCore::begin_layer(uint64_t cycle) {
+  start_pending_ = false;
+  CnnReconfLayer l;
+  l.m = regs_.get(r::kM);
+  l.n = regs_.get(r::kN);
+  l.h = regs_.get(r::kH);
+  l.w = regs_.get(r::kW);
+  l.k = regs_.get(r::kK);
+  l.stride = regs_.get(r::kStride);
+  l.pad = regs_.get(r::kPad);
+  l.pool = regs_.get(r::kPool) == r::kPoolMax2x2;
+  l.shift = regs_.get(r::kShift);
+  try {
+    l.validate(cfg_);
+  } catch (const std::invalid_argument&) {
+    // Firmware-facing: a bad layer is refused with ERR (+ IRQ) and nothing runs.
+    regs_.set_bits(r::kStatus, r::kStatusErr);
+    return;
+  }
+  lp_ = l;
+  // kSize reconfigures the RegArray packing, the Line Shift Buffer slicing and the CE pattern.
+  const cr::Pattern pat = cr::pattern_for(l.k);
+  tm_ = cr::tm_for(l.k);
+  kk_ = l.k * l.k;
+  ppb_ = 8 / tm_;
+  mgs_ = l.m_groups();
+  steps_ = l.steps(cfg_);
+  ho_ = l.conv_h();
+  wo_ = l.conv_w();
+  m_last_ = l.m - (mgs_ - 1) * tm_;
+  frame_ = uint64_t{l.h} * l.w;
+  positions_ = frame_ * steps_;
+  windows_total_ = uint64_t{ho_} * wo_ * steps_;
+  out_expected_ = uint64_t{l.out_h()} * l.out_w() * l.n_groups(cfg_);
+  out_count_ = 0;
+
+  // ConvMAC slot of every window value: linear index m*K*K + s*K + t over the pattern bounds.
+  bounds_ = cr::convmac_bounds(pat);
+  const unsigned len = tm_ * kk_;
+  wdest_.assign(len, 0);
+  segs_ = 0;
+  for (unsigned i = 0; i < len; ++i) {
+    unsigned seg = 0;
+    while (seg + 1 < cr::kConvMacs && i >= bounds_[seg + 1]) ++seg;
+    wdest_[i] = static_cast<uint16_t>(seg * cr::kSlotStride + (i - bounds_[seg]));
+    segs_ = std::max(segs_, seg + 1);
+  }
+  // Kernel stream block of a step: bytes in (n, s, t, m) order, m fastest (Figure 5.4 order).
+  k_block_bytes_ = cfg_.t_n * len;
+  kdest_.assign(k_block_bytes_, 0);
+  for (unsigned b = 0; b < k_block_bytes_; ++b) {
+    const unsigned n = b / len, rem = b % len, st = rem / tm_, m = rem % tm_;
+    kdest_[b] = static_cast<uint16_t>(n * kBankSlots + wdest_[m * kk_ + st]);
+  }
+  for (auto& bank : kbank_) std::fill(bank.begin(), bank.end(), int16_t{0});
+  kbank_full_[0] = kbank_full_[1] = false;
+  kl_step_ = kl_bytes_ = 0;
+  netlists_.clear();
+  if (cfg_.netlist_eval)
+    for (unsigned c = 0; c < cr::kConvMacs; ++c) netlists_.emplace_back(pat, c >= 2);
+
+  // Reconfigurable buffer.
+  ra_.fill(0);
+  lsb_depth_ = l.k >= 2 ? l.w - l.k : 0;
+  lsb_ptr_ = lsb_wraps_ = 0;
+  shifted_ = 0;
+  cur_left_ = cur_idx_ = 0;
+  pos_in_frame_ = 0;
+  ws_ = wr_ = wc_ = 0;
+  windows_issued_ = 0;
+
+  // Pipeline.
+  lat_cm_ = cr::ConvMacNetlist(pat, false).latency();
+  lat_tail_ = cr::kFinalChainLatency + kOfmapsStoreLatency + kReluLatency;
+  ring_a_.assign(lat_cm_, Token{});
+  ring_b_.assign(lat_tail_, Token{});
+  val_a_.assign(static_cast<size_t>(lat_cm_) * cfg_.t_n * cr::kConvMacs, 0);
+  val_b_.assign(static_cast<size_t>(lat_tail_) * cfg_.t_n, 0);
+  head_a_ = head_b_ = 0;
+  meas_taken_ = first_win_taken_ = false;
+  out_valid_ = false;
+
+  start_cycle_ = cycle;
+  busy_ = true;
+  regs_.set(r::kTm, tm_);
+  regs_.set(r::kSteps, steps_);
+  regs_.set(r::kOutH, l.out_h());
+  regs_.set(r::kOutW, l.out_w());
+  regs_.set(r::kStatus, regs_.get(r::kStatus) | r::kStatusBusy);
+}
+
+void CnnReconfCore::load_kernels() {
+  // Bank kl_step_ % 2 is free once every window of step kl_step_ - 2 has left the buffer.
+  if (kl_step_ >= steps_ || (kl_step_ >= 2 && ws_ + 2 <= kl_step_)) return;
+  const unsigned bank = kl_step_ & 1;
+  if (kbank_full_[bank]) return;
+  AxisBeat b;
+  if (!kin_.try_pop(b)) return;
+  ++kernel_beats;
+  int16_t* dst = kbank_[bank].data();
+  const unsigned n = std::min(8u, k_block_bytes_ - kl_bytes_);
+  for (unsigned i = 0; i < n; ++i)
+    dst[kdest_[kl_bytes_ + i]] = static_cast<int8_t>(b.data[0] >> (8 * i));
+  kl_bytes_ += 8;
+  if (kl_bytes_ >= k_block_bytes_) {
+    kbank_full_[bank] = true;
+    ++kl_step_;
+    kl_bytes_ = 0;
+  }
+}
+
+bool CnnReconfCore::next_position(uint8_t* dst) {
+  if (cur_left_ == 0) {
+    if (!in_.try_pop(cur_)) return false;
+    ++in_beats;
+    cur_left_ = ppb_;
+    cur_idx_ = 0;
+  }
+  // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group.
+  const unsigned off = cur_idx_ * tm_;
+  for (unsigned m = 0; m < tm_; ++m) dst[m] = static_cast<uint8_t>(cur_.data[0] >> (8 * (off + m)));
+  ++cur_idx_;
+  --cur_left_;
+  if (++pos_in_frame_ == frame_) {  // a frame ends with its own (possibly partial) beat
+    pos_in_frame_ = 0;
+    cur_left_ = 0;
+  }
+  return true;
+}
+
+void CnnReconfCore::shift(const uint8_t* pos) {
+  const unsigned k = lp_.k, tm = tm_, line = k * tm, lines = k - 1;
+  // Line outputs (last word of lines 0..K-2), concatenated: the Line Shift Buffer write word.
+  uint8_t wr[kLsbWordBytes], rd[kLsbWordBytes];
+  for (unsigned l = 0; l < lines; ++l) std::memcpy(wr + l * tm, &ra_[l * line + (k - 1) * tm], tm);
+  if (lsb_depth_ > 0) {
+    // One read and one write at the pointer: the word read was written W-K shifts ago.
+    uint8_t* word = &lsb_[static_cast<size_t>(lsb_ptr_) * kLsbWordBytes];
+    std::memcpy(rd, word, lines * tm);
+    std::memcpy(word, wr, lines * tm);
+    if (++lsb_ptr_ == lsb_depth_) {
+      lsb_ptr_ = 0;
+      ++lsb_wraps_;
+    }
+  } else if (lines) {
+    std::memcpy(rd, wr, lines * tm);  // W = K: the lines follow each other directly
+  }
+  // Every RegArray line shifts by one word; word 0 of line l takes slice l-1 of the read word.
+  for (unsigned l = 0; l < k; ++l) {
+    uint8_t* base = &ra_[l * line];
+    std::memmove(base + tm, base, (k - 1) * tm);
+    std::memcpy(base, l == 0 ? pos : rd + (l - 1) * tm, tm);
+  }
+  ++shifted_;
+}
+
+uint64_t CnnReconfCore::window_need() const {
+  // Newest position of the window of output (wr_, wc_): its bottom-right value, or the last
+  // column of the row when the window reaches into the right padding.
+  const unsigned k = lp_.k, s = lp_.stride, p = lp_.pad;
+  const unsigned i = wr_ * s + k - 1 - p;
+  const unsigned j = std::min(wc_ * s + k - 1 - p, lp_.w - 1);
+  return ws_ * frame_ + uint64_t{i} * lp_.w + j;
+}
+
+void CnnReconfCore::advance_window_pointer() {
+  ++windows_issued_;
+  if (++wc_ < wo_) return;
+  wc_ = 0;
+  if (++wr_ < ho_) return;
+  wr_ = 0;
+  kbank_full_[ws_ & 1] = false;  // the step's last window left: its bank may be reloaded
+  ++ws_;
+  ++steps_done;
+}
+
+void CnnReconfCore::issue_window(uint64_t cycle) {
+  const unsigned k = lp_.k, tm = tm_, line = k * tm;
+  const int st = static_cast<int>(lp_.stride), pd = static_cast<int>(lp_.pad);
+  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  const int y0 = static_cast<int>(wr_) * st - pd, x0 = static_cast<int>(wc_) * st - pd;
+  const int j = std::min(x0 + static_cast<int>(k) - 1, w - 1);
+  const unsigned mv = (ws_ % mgs_ == mgs_ - 1) ? m_last_ : tm;
+  // Window values from the RegArray: line K-1-s holds window row s, word j-x holds column x.
+  // Recognize-borders masking: rows/columns outside the ifmap (padding, or the neighbouring
+  // frame) and ifmaps beyond M read as zero.
+  win_.fill(0);
+  for (unsigned s = 0; s < k; ++s) {
+    const int y = y0 + static_cast<int>(s);
+    if (y < 0 || y >= h) continue;
+    const uint8_t* lbase = &ra_[(k - 1 - s) * line];
+    for (unsigned t = 0; t < k; ++t) {
+      const int x = x0 + static_cast<int>(t);
+      if (x < 0 || x >= w) continue;
+      const uint8_t* src = lbase + (j - x) * tm;
+      const uint16_t* dst = &wdest_[s * k + t];
+      for (unsigned m = 0; m < mv; ++m) win_[dst[m * kk_]] = src[m];
+    }
+  }
+  // T_N CEs x 4 ConvMACs.
+  const int16_t* bank = kbank_[ws_ & 1].data();
+  int32_t* out = &val_a_[static_cast<size_t>(head_a_) * cfg_.t_n * cr::kConvMacs];
+  for (unsigned n = 0; n < cfg_.t_n; ++n) {
+    const int16_t* cf = bank + n * kBankSlots;
+    for (unsigned c = 0; c < cr::kConvMacs; ++c) {
+      int32_t acc = 0;
+      if (c < segs_) {
+        if (cfg_.netlist_eval) {
+          acc = static_cast<int32_t>(
+              netlists_[c].evaluate(&win_[c * cr::kSlotStride], cf + c * cr::kSlotStride));
+        } else {
+          const int16_t* a = &win_[c * cr::kSlotStride];
+          const int16_t* b = cf + c * cr::kSlotStride;
+          for (unsigned u = 0; u < cr::kSlotStride; ++u) acc += int32_t{a[u]} * b[u];
+        }
+      }
+      out[n * cr::kConvMacs + c] = acc;
+    }
+  }
+  Token& t = ring_a_[head_a_];
+  t.valid = true;
+  t.step = ws_;
+  t.r = wr_;
+  t.c = wc_;
+  t.cycle = cycle;
+  if (!first_win_taken_) {
+    first_win_taken_ = true;
+    first_win_cycle_ = cycle;
+  }
+  ++windows;
+  macs += uint64_t{tm_} * kk_ * cfg_.t_n;
+  advance_window_pointer();
+}
+
+void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, unsigned ng) {
+  const unsigned tn = cfg_.t_n;
+  unsigned orow = rr, ocol = cc;
+  const uint8_t* src = v;
+  if (lp_.pool) {
+    // 2x2 max pooling: a line of partial maxima, one entry per pooled column; a block is
+    // complete on its second row and second column (or the last ones, for odd sizes).
+    uint8_t* acc = &pool_line_[static_cast<size_t>(cc / 2) * tn];
+    if ((rr & 1) == 0 && (cc & 1) == 0) {
+      std::memcpy(acc, v, tn);
+    } else {
+      for (unsigned n = 0; n < tn; ++n) acc[n] = std::max(acc[n], v[n]);
+    }
+    const bool row_done = (rr & 1) || rr + 1 == ho_;
+    const bool col_done = (cc & 1) || cc + 1 == wo_;
+    if (!row_done || !col_done) return;
+    orow = rr / 2;
+    ocol = cc / 2;
+    src = acc;
+  }
+  // Packing: byte n of the 64-bit beat = ofmap ng*T_N + n at this position.
+  out_reg_ = AxisBeat{};
+  for (unsigned n = 0; n < tn; ++n) out_reg_.data[0] |= uint64_t{src[n]} << (8 * n);
+  out_reg_.keep = (1ull << tn) - 1;
+  out_reg_.last = orow + 1 == lp_.out_h() && ocol + 1 == lp_.out_w();
+  out_reg_.user = (orow == 0 && ocol == 0) ? 1u : 0u;
+  out_reg_.dest = static_cast<uint8_t>(ng);
+  out_valid_ = true;
+}
+
+void CnnReconfCore::finalize(const Token& t, const int32_t* sums) {
+  // Ofmaps store: pixel-wise accumulation over the ifmap groups; the last group goes on to ReLU.
+  const unsigned tn = cfg_.t_n, mg = t.step % mgs_, ng = t.step / mgs_;
+  int32_t* mem = &ofm_[(static_cast<size_t>(t.r) * wo_ + t.c) * tn];
+  if (mg == 0) {
+    std::memcpy(mem, sums, sizeof(int32_t) * tn);
+  } else {
+    for (unsigned n = 0; n < tn; ++n)
+      mem[n] = static_cast<int32_t>(static_cast<uint32_t>(mem[n]) + static_cast<uint32_t>(sums[n]));
+  }
+  if (mg + 1 < mgs_) return;
+  uint8_t q[8];
+  for (unsigned n = 0; n < tn; ++n) q[n] = cnn_ref::relu_quant(mem[n], lp_.shift);
+  output_value(q, t.r, t.c, ng);
+}
+
+void CnnReconfCore::pipeline_exit(uint64_t cycle) {
+  const unsigned tn = cfg_.t_n;
+  Token& tb = ring_b_[head_b_];
+  if (tb.valid) {
+    finalize(tb, &val_b_[static_cast<size_t>(head_b_) * tn]);
+    tb.valid = false;
+  }
+  // ConvMAC outputs -> final two-DSP chain -> (ring B) Ofmaps store and ReLU.
+  Token& ta = ring_a_[head_a_];
+  if (ta.valid) {
+    if (!meas_taken_) {
+      meas_taken_ = true;
+      meas_cm_ = cycle - ta.cycle;
+    }
+    const int32_t* a = &val_a_[static_cast<size_t>(head_a_) * tn * cr::kConvMacs];
+    int32_t* b = &val_b_[static_cast<size_t>(head_b_) * tn];
+    for (unsigned n = 0; n < tn; ++n) {
+      const int32_t* p = a + n * cr::kConvMacs;
+      b[n] = (p[0] + p[1]) + (p[2] + p[3]);
+    }
+    tb = ta;
+    ta.valid = false;
+  }
+  head_b_ = head_b_ + 1 == lat_tail_ ? 0 : head_b_ + 1;
+}
+
+void CnnReconfCore::tick(uint64_t cycle) {
+  if (!busy_) {
+    if (start_pending_) begin_layer(cycle);
+    if (!busy_) return;
+  }
+  ++busy_cycles;
+  load_kernels();  // the Kernels store has its own port; it is not behind the clock enable
+  if (out_valid_) {
+    if (!out_.try_push(out_reg_)) {
+      ++out_stall_cycles;  // clock enable low: buffer and pipeline hold
+      return;
+    }
+    out_valid_ = false;
+    ++out_beats;
+    ++out_count_;
+  }
+  if (out_count_ == out_expected_) {
+    ++drain_cycles;
+    busy_ = false;
+    ++layers_done;
+    regs_.set(r::kCycles, static_cast<uint32_t>(cycle + 1 - start_cycle_));
+    regs_.set(r::kStatus, (regs_.get(r::kStatus) & ~r::kStatusBusy) | r::kStatusDone);
+    return;
+  }
+  pipeline_exit(cycle);
+  if (windows_issued_ < windows_total_) {
+    bool issued = false, wait = false, shifted = false, starved = false;
+    // WindowValid: the RegArray holds the newest value of the next window.
+    if (shifted_ > 0 && shifted_ - 1 == window_need()) {
+      if (kbank_full_[ws_ & 1]) {
+        issue_window(cycle);
+        issued = true;
+      } else {
+        wait = true;  // the window stays in the RegArray until its weights are in
+        ++kernel_wait_cycles;
+      }
+    }
+    if (!wait && windows_issued_ < windows_total_ && shifted_ <= window_need()) {
+      if (shifted_ < positions_) {
+        uint8_t pos[8];
+        if (next_position(pos)) {
+          shift(pos);
+          shifted = true;
+        } else {
+          ++in_starve_cycles;
+          starved = true;
+        }
+      } else {
+        static const uint8_t kZero[8] = {};
+        shift(kZero);  // after the last frame: padding rows enter without input
+        shifted = true;
+      }
+    }
+    // Exactly one bucket per cycle: shift, starve (a window may still have left), hold (a window
+    // left and no new value was needed), kernel wait.
+    if (shifted)
+      ++shift_cycles;
+    else if (issued && !starved)
+      ++hold_cycles;
+  } else {
+    ++drain_cycles;
+  }
+  head_a_ = head_a_ + 1 == lat_cm_ ? 0 : head_a_ + 1;
+}
+
+void CnnReconfCore::register_stats(StatsRegistry& reg, const std::string& p) const {
+  reg.counter(p + ".busy_cycles", &busy_cycles, "cycles", "cycles with a layer running");
+  reg.counter(p + ".shift_cycles", &shift_cycles, "cycles", "cycles a position entered the buffer");
+  reg.counter(p + ".hold_cycles", &hold_cycles, "cycles",
+              "cycles a window left the RegArray without a shift (right border)");
+  reg.counter(p + ".in_starve_cycles", &in_starve_cycles, "cycles",
+              "cycles the buffer waited for an ifmap beat");
+  reg.counter(p + ".kernel_wait_cycles", &kernel_wait_cycles, "cycles",
+              "cycles a window waited for its Kernels store bank");
+  reg.counter(p + ".out_stall_cycles", &out_stall_cycles, "cycles",
+              "cycles the data path was frozen by a full ofmap stream");
+  reg.counter(p + ".drain_cycles", &drain_cycles, "cycles",
+              "cycles after the last window (pipeline and output draining)");
+  reg.counter(p + ".in_beats", &in_beats, "beats", "64-bit ifmap beats accepted");
+  reg.counter(p + ".kernel_beats", &kernel_beats, "beats", "64-bit weight beats accepted");
+  reg.counter(p + ".out_beats", &out_beats, "beats", "64-bit ofmap beats sent");
+  reg.counter(p + ".windows", &windows, "windows", "T_M-ifmap windows sent to the CEs");
+  reg.counter(p + ".macs", &macs, "MACs", "DSP multiply-accumulates (T_M*K*K*T_N per window)");
+  reg.counter(p + ".steps", &steps_done, "steps", "computational steps ceil(M/T_M) x N/T_N");
+  reg.counter(p + ".layers", &layers_done, "layers", "layers completed");
+}
+
+}  // namespace zvp

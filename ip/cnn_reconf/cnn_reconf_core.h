@@ -1,0 +1,208 @@
+// Cycle-stepped run-time reconfigurable CNN accelerator for non-uniform kernel sizes (thesis
+// section 5.4.1, Figures 5.14, 5.15 and 5.16; Table 5.3).
+//
+// One tick is one clock edge. Data path, in order:
+//   s_axis_ifmap (64 bit, DMA0 MM2S) -> unpacker (64/(8*T_M) positions per beat)
+//   -> Reconfigurable buffer (Figure 5.14): RegArray of 50 16-bit registers packed as K lines of
+//      K words of T_M bytes, and the Line Shift Buffer, one BRAM whose (K-1)*T_M-byte words hold
+//      the K-1 emulated line buffers of depth W-K behind one pointer counter
+//   -> Reconfigurable PE: T_N CEs of four ConvMACs + a final two-DSP chain (Figure 5.15)
+//   -> Ofmaps store (pixel-wise accumulation across the ifmap groups of T_M)
+//   -> ReLU & quantization -> optional 2x2 max pooling -> packing
+//   -> m_axis_ofmap (64 bit, DMA0 S2MM).
+// The Kernels store loads the T_N x T_M x K x K coefficients of a step from s_axis_kernel
+// (64 bit, DMA1 MM2S) into one of two banks while the other bank feeds the CEs, so the reads of
+// the next ifmaps and weights go on while the last results of a step are still in the CE, the
+// Ofmaps store and ReLU. The steps of a layer stream back to back: the rows of the next frame
+// that enter the buffer below the current one are masked like padding.
+// Clock enable: a full output register freezes the buffer and the pipeline (back-pressure); a
+// missing ifmap beat only stops the buffer (bubbles go down the pipeline).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ip/cnn_reconf/cnn_reconf_convmac.h"
+#include "ip/cnn_reconf/cnn_reconf_regs.h"
+#include "platform/sim/axis.h"
+#include "platform/sim/cycle_engine.h"
+#include "platform/sim/reg_bank.h"
+
+namespace zvp {
+
+class StatsRegistry;
+
+struct CnnReconfConfig {
+  unsigned t_n = 8;      // CEs = ofmaps in parallel (one output byte each, 64-bit stream: <= 8)
+  unsigned k_max = 7;    // largest kernel (the 50-register RegArray holds 7x7x2 bytes)
+  unsigned w_max = 224;  // widest ifmap the Line Shift Buffer is sized for
+  unsigned h_max = 224;  // tallest ifmap (Ofmaps store capacity w_max*h_max positions)
+  // Evaluate every ConvMAC through its DSP netlist (slow; the default computes the same sums
+  // as plain dot products over the same slots).
+  bool netlist_eval = false;
+
+  // DSP slices: T_N x (4 ConvMACs x 32 + final chain 2 + 1 Ofmaps store accumulator).
+  unsigned dsps() const;
+  void validate() const;
+};
+
+struct CnnReconfLayer {
+  unsigned m = 8, n = 8, h = 12, w = 12, k = 3;
+  unsigned stride = 1;
+  unsigned pad = 1;   // zero padding on each side
+  bool pool = false;  // 2x2 max pooling after ReLU (ceil: a partial last window is kept)
+  unsigned shift = 8;
+
+  unsigned tm() const;
+  unsigned conv_h() const { return (h + 2 * pad - k) / stride + 1; }
+  unsigned conv_w() const { return (w + 2 * pad - k) / stride + 1; }
+  unsigned out_h() const { return pool ? (conv_h() + 1) / 2 : conv_h(); }
+  unsigned out_w() const { return pool ? (conv_w() + 1) / 2 : conv_w(); }
+  unsigned m_groups() const { return (m + tm() - 1) / tm(); }
+  unsigned n_groups(const CnnReconfConfig& c) const { return n / c.t_n; }
+  unsigned steps(const CnnReconfConfig& c) const { return m_groups() * n_groups(c); }
+  uint64_t macs() const {  // useful multiply-accumulates of the layer
+    return uint64_t{m} * n * k * k * conv_h() * conv_w();
+  }
+  void validate(const CnnReconfConfig& c) const;
+};
+
+// Table 5.3: BRAM need of the input line buffers for kernel size k and ifmap width w.
+struct LineBufferBram {
+  uint64_t bits = 0;     // theoretical: (K-1) lines x (W-K) words x T_M x 8 bits
+  unsigned units18 = 0;  // 18 Kb BRAM units implemented
+  double kbits() const { return bits / 1024.0; }
+  double actual_kbits() const { return units18 * 18.0; }
+  double underutilization() const { return units18 ? 1.0 - kbits() / actual_kbits() : 0.0; }
+};
+// This design: one simple-dual-port memory (512 x 36 per 18 Kb unit) whose word is the widest
+// concatenation of the K-1 line words over the kernel sizes 1..k_max (128 bits), W-2 deep (the
+// deepest emulated line, K = 2), the same BRAMs whatever K the layer uses.
+LineBufferBram reconf_line_buffer_bram(unsigned k, unsigned w, unsigned k_max = 7);
+// The traditional design: K-1 separate FIFOs of T_M bytes x (W-K), each in true-dual-port 18 Kb
+// units (1K x 18).
+LineBufferBram traditional_line_buffer_bram(unsigned k, unsigned w);
+// 16-bit RegArray registers a kernel size uses (of 50): K*K words of T_M bytes.
+unsigned regarray_registers_used(unsigned k);
+constexpr unsigned kRegArrayRegisters = 50;
+
+class CnnReconfCore final : public Tickable {
+ public:
+  CnnReconfCore(const CnnReconfConfig& cfg, AxisFifo& s_axis_ifmap, AxisFifo& s_axis_kernel,
+                AxisFifo& m_axis_ofmap);
+
+  void tick(uint64_t cycle) override;
+  bool idle() const override { return !busy_ && !start_pending_; }
+
+  RegBank& regs() { return regs_; }
+  bool irq() const;
+  // Writes the layer registers and START, as the driver does (validates first; throws).
+  void start(const CnnReconfLayer& l);
+  bool busy() const { return busy_; }
+  bool done() const;
+  const CnnReconfConfig& config() const { return cfg_; }
+
+  // Micro-architecture of the running layer, and what the core measured on it.
+  unsigned lsb_depth() const { return lsb_depth_; }  // W-K words per emulated line
+  unsigned lsb_word_bytes() const { return (lp_.k - 1) * tm_; }
+  unsigned lsb_pointer_wraps() const { return lsb_wraps_; }
+  unsigned convmac_latency() const { return lat_cm_; }  // from the netlist
+  unsigned pipeline_depth() const { return lat_cm_ + lat_tail_; }
+  uint64_t measured_convmac_latency() const { return meas_cm_; }  // first window, in cycles
+  uint64_t first_window_cycle() const { return first_win_cycle_; }
+
+  // Statistics.
+  uint64_t busy_cycles = 0;
+  uint64_t shift_cycles = 0;        // a position entered the buffer (from the stream or padding)
+  uint64_t hold_cycles = 0;         // a window left, no new value needed (right border, last)
+  uint64_t in_starve_cycles = 0;    // the buffer wanted an ifmap position and had none
+  uint64_t kernel_wait_cycles = 0;  // a window waited for its Kernels store bank
+  uint64_t out_stall_cycles = 0;    // data path frozen by the output stream
+  uint64_t drain_cycles = 0;        // after the last window: pipeline and output draining
+  uint64_t in_beats = 0;
+  uint64_t kernel_beats = 0;
+  uint64_t out_beats = 0;
+  uint64_t windows = 0;  // T_M windows sent to the T_N CEs
+  uint64_t macs = 0;     // DSP multiplies done (slots x T_N per window)
+  uint64_t steps_done = 0;
+  uint64_t layers_done = 0;
+  void register_stats(StatsRegistry& reg, const std::string& prefix) const;
+
+ private:
+  struct Token {
+    bool valid = false;
+    unsigned step = 0, r = 0, c = 0;
+    uint64_t cycle = 0;
+  };
+
+  void begin_layer(uint64_t cycle);
+  void load_kernels();
+  bool next_position(uint8_t* dst);  // ifmap unpacker; false when no beat is available
+  void shift(const uint8_t* pos);
+  void issue_window(uint64_t cycle);
+  void advance_window_pointer();
+  uint64_t window_need() const;
+  void pipeline_exit(uint64_t cycle);
+  void finalize(const Token& t, const int32_t* sums);
+  void output_value(const uint8_t* v, unsigned r, unsigned c, unsigned ng);
+
+  CnnReconfConfig cfg_;
+  AxisFifo& in_;
+  AxisFifo& kin_;
+  AxisFifo& out_;
+  RegBank regs_;
+
+  // Layer (latched at START).
+  CnnReconfLayer lp_;
+  unsigned tm_ = 8, kk_ = 9, ppb_ = 1, steps_ = 0, mgs_ = 0, segs_ = 1;
+  unsigned ho_ = 0, wo_ = 0, m_last_ = 0;
+  uint64_t frame_ = 0, positions_ = 0, out_expected_ = 0, out_count_ = 0;
+  bool busy_ = false, start_pending_ = false;
+  uint64_t start_cycle_ = 0;
+  std::array<unsigned, cnn_reconf::kConvMacs + 1> bounds_{};
+
+  // Ifmap unpacker.
+  AxisBeat cur_{};
+  unsigned cur_left_ = 0, cur_idx_ = 0;
+  uint64_t pos_in_frame_ = 0;
+
+  // RegArray (50 x 16 bit = 100 bytes): word (line l, position p) at bytes (l*K + p)*T_M.
+  std::array<uint8_t, 2 * kRegArrayRegisters> ra_{};
+  // Line Shift Buffer: one memory of lsb_depth_ words of (K-1)*T_M bytes, one pointer.
+  std::vector<uint8_t> lsb_;
+  unsigned lsb_depth_ = 0, lsb_ptr_ = 0, lsb_wraps_ = 0;
+  uint64_t shifted_ = 0;  // positions shifted in during the layer
+
+  // Window pointer: step, output row/column; the newest column the window needs.
+  unsigned ws_ = 0, wr_ = 0, wc_ = 0;
+  uint64_t windows_total_ = 0, windows_issued_ = 0;
+
+  // Kernels store: two banks [T_N][4][kSlotStride] int16 in ConvMAC slot order.
+  std::vector<int16_t> kbank_[2];
+  unsigned kl_step_ = 0, kl_bytes_ = 0, k_block_bytes_ = 0;
+  bool kbank_full_[2] = {false, false};
+  std::vector<uint16_t> kdest_;  // byte of the stream block (n, s, t, m order) -> bank index
+  std::vector<uint16_t> wdest_;  // window index m*K*K + s*K + t -> slot index
+  std::vector<cnn_reconf::ConvMacNetlist> netlists_;
+
+  // Pipeline: ConvMAC stage (lat_cm_) then final chain + Ofmaps store + ReLU (lat_tail_).
+  unsigned lat_cm_ = 0, lat_tail_ = 0, head_a_ = 0, head_b_ = 0;
+  std::vector<Token> ring_a_, ring_b_;
+  std::vector<int32_t> val_a_;  // lat_cm_ x T_N x 4 ConvMAC outputs
+  std::vector<int32_t> val_b_;  // lat_tail_ x T_N CE outputs
+  alignas(16) std::array<int16_t, cnn_reconf::kConvMacs * cnn_reconf::kSlotStride> win_{};
+  uint64_t meas_cm_ = 0, first_win_cycle_ = 0;
+  bool meas_taken_ = false, first_win_taken_ = false;
+
+  // Ofmaps store: conv_h x conv_w x T_N partial sums.
+  std::vector<int32_t> ofm_;
+  // Pooling: one line of partial 2x2 maxima (out_w x T_N).
+  std::vector<uint8_t> pool_line_;
+
+  // Output register.
+  AxisBeat out_reg_{};
+  bool out_valid_ = false;
+};
+
+}  // namespace zvp

@@ -1,0 +1,174 @@
+// Stream layouts and layer runner of the reconfigurable CNN accelerator (thesis section 5.4.1).
+#include "ip/cnn_reconf/cnn_reconf_layout.h"
+
+#include <algorithm>
+#include <random>
+
+namespace zvp {
+namespace cnn_reconf {
+
+uint64_t ifmap_frame_beats(const CnnReconfLayer& l) {
+  const uint64_t ppb = 8 / l.tm();
+  return (uint64_t{l.h} * l.w + ppb - 1) / ppb;
+}
+
+AxisBeat ifmap_beat(const std::vector<uint8_t>& maps, const CnnReconfLayer& l, unsigned mg,
+                    uint64_t q) {
+  const unsigned tm = l.tm(), ppb = 8 / tm;
+  const uint64_t hw = uint64_t{l.h} * l.w;
+  AxisBeat b;
+  b.keep = 0;
+  for (unsigned p = 0; p < ppb; ++p) {
+    const uint64_t pos = q * ppb + p;
+    if (pos >= hw) break;
+    for (unsigned m = 0; m < tm; ++m) {
+      const unsigned j = mg * tm + m, byte = p * tm + m;
+      const uint8_t v = j < l.m ? maps[j * hw + pos] : 0;
+      b.data[0] |= uint64_t{v} << (8 * byte);
+      b.keep |= 1ull << byte;
+    }
+  }
+  b.last = q + 1 == ifmap_frame_beats(l);
+  b.dest = static_cast<uint8_t>(mg);
+  return b;
+}
+
+unsigned kernel_step_beats(const CnnReconfLayer& l, unsigned t_n) {
+  return (t_n * l.tm() * l.k * l.k + 7) / 8;
+}
+
+AxisBeat kernel_beat(const std::vector<int8_t>& kern, const CnnReconfLayer& l, unsigned t_n,
+                     unsigned mg, unsigned ng, unsigned q) {
+  const unsigned tm = l.tm(), kk = l.k * l.k, len = tm * kk, block = t_n * len;
+  AxisBeat b;
+  b.keep = 0;
+  for (unsigned i = 0; i < 8; ++i) {
+    const unsigned byte = q * 8 + i;
+    if (byte >= block) break;
+    const unsigned n = byte / len, rem = byte % len, st = rem / tm, m = rem % tm;
+    const unsigned o = ng * t_n + n, j = mg * tm + m;
+    const int8_t v = j < l.m ? kern[(static_cast<size_t>(o) * l.m + j) * kk + st] : int8_t{0};
+    b.data[0] |= uint64_t{static_cast<uint8_t>(v)} << (8 * i);
+    b.keep |= 1ull << i;
+  }
+  b.last = q + 1 == kernel_step_beats(l, t_n);
+  return b;
+}
+
+std::vector<uint8_t> decode_ofmaps(const std::vector<AxisBeat>& beats, const CnnReconfLayer& l,
+                                   unsigned t_n) {
+  const size_t plane = static_cast<size_t>(l.out_h()) * l.out_w();
+  std::vector<uint8_t> out(plane * l.n, 0);
+  for (size_t i = 0; i < beats.size(); ++i) {
+    const size_t ng = i / plane, pos = i % plane;
+    for (unsigned n = 0; n < t_n; ++n) {
+      const size_t o = ng * t_n + n;
+      if (o < l.n) out[o * plane + pos] = static_cast<uint8_t>(beats[i].data[0] >> (8 * n));
+    }
+  }
+  return out;
+}
+
+LayerStreamer::LayerStreamer(AxisFifo& ifmap, AxisFifo& kernel, const CnnReconfLayer& l,
+                             unsigned t_n, const std::vector<uint8_t>& maps,
+                             const std::vector<int8_t>& kern, unsigned in_interval,
+                             uint64_t in_start, unsigned k_interval, uint64_t k_start)
+    : in_(ifmap),
+      kin_(kernel),
+      l_(l),
+      t_n_(t_n),
+      mgs_(l.m_groups()),
+      steps_(l.m_groups() * (l.n / t_n)),
+      kbeats_(kernel_step_beats(l, t_n)),
+      fbeats_(ifmap_frame_beats(l)),
+      maps_(maps),
+      kern_(kern),
+      in_interval_(in_interval),
+      k_interval_(k_interval),
+      in_start_(in_start),
+      k_start_(k_start) {}
+
+void LayerStreamer::tick(uint64_t cycle) {
+  if (!ifmap_done() && cycle >= in_start_ && cycle >= in_next_ && in_.can_push()) {
+    in_.try_push(ifmap_beat(maps_, l_, is_ % mgs_, iq_));
+    if (first_ifmap_cycle == kNever) first_ifmap_cycle = cycle;
+    last_ifmap_cycle = cycle;
+    ++ifmap_beats_sent;
+    in_next_ = cycle + in_interval_;
+    if (++iq_ == fbeats_) {
+      iq_ = 0;
+      ++is_;
+    }
+  }
+  if (!kernel_done() && cycle >= k_start_ && cycle >= k_next_ && kin_.can_push()) {
+    kin_.try_push(kernel_beat(kern_, l_, t_n_, ks_ % mgs_, ks_ / mgs_, kq_));
+    k_next_ = cycle + k_interval_;
+    if (++kq_ == kbeats_) {
+      kq_ = 0;
+      ++ks_;
+    }
+  }
+}
+
+namespace {
+// Counts the ofmap beats (and keeps them when asked) at full rate.
+class CountingSink final : public Tickable {
+ public:
+  CountingSink(AxisFifo& in, bool keep) : in_(in), keep_(keep) {}
+  void tick(uint64_t) override {
+    AxisBeat b;
+    if (in_.try_pop(b)) {
+      ++count;
+      if (keep_) beats.push_back(b);
+    }
+  }
+  uint64_t count = 0;
+  std::vector<AxisBeat> beats;
+
+ private:
+  AxisFifo& in_;
+  bool keep_;
+};
+}  // namespace
+
+LayerRun run_layer(const CnnReconfConfig& cfg, const CnnReconfLayer& l,
+                   const std::vector<uint8_t>& maps_in, const std::vector<int8_t>& kern_in,
+                   bool keep_output) {
+  l.validate(cfg);
+  std::vector<uint8_t> maps_own;
+  std::vector<int8_t> kern_own;
+  if (maps_in.empty() || kern_in.empty()) {
+    std::mt19937 rng(l.m * 131 + l.n * 7 + l.k);
+    maps_own.resize(static_cast<size_t>(l.m) * l.h * l.w);
+    for (auto& x : maps_own) x = static_cast<uint8_t>(rng());
+    kern_own.resize(static_cast<size_t>(l.n) * l.m * l.k * l.k);
+    for (auto& x : kern_own) x = static_cast<int8_t>(rng());
+  }
+  const std::vector<uint8_t>& maps = maps_in.empty() ? maps_own : maps_in;
+  const std::vector<int8_t>& kern = kern_in.empty() ? kern_own : kern_in;
+  CycleEngine eng;
+  AxisFifo& in = eng.make_fifo("s_axis_ifmap", 8, 4);
+  AxisFifo& kin = eng.make_fifo("s_axis_kernel", 8, 4);
+  AxisFifo& out = eng.make_fifo("m_axis_ofmap", 8, 4);
+  CnnReconfCore core(cfg, in, kin, out);
+  LayerStreamer src(in, kin, l, cfg.t_n, maps, kern);
+  CountingSink sink(out, keep_output);
+  eng.add(&src);
+  eng.add(&core);
+  eng.add(&sink);
+  core.start(l);
+  const uint64_t expect = uint64_t{l.out_h()} * l.out_w() * (l.n / cfg.t_n);
+  LayerRun run;
+  run.cycles = eng.run_until([&] { return sink.count == expect && core.done(); });
+  run.busy_cycles = core.busy_cycles;
+  run.shift_cycles = core.shift_cycles;
+  run.hold_cycles = core.hold_cycles;
+  run.in_starve_cycles = core.in_starve_cycles;
+  run.kernel_wait_cycles = core.kernel_wait_cycles;
+  run.drain_cycles = core.drain_cycles;
+  if (keep_output) run.ofmaps = decode_ofmaps(sink.beats, l, cfg.t_n);
+  return run;
+}
+
+}  // namespace cnn_reconf
+}  // namespace zvp
