@@ -1,7 +1,9 @@
 # One binary per system; each is a scenario_main() with its own model.
+# Every scenario is recorded in the global property ZVP_SCENARIOS (tests/system depends on them).
 function(zvp_scenario name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE zvp_platform ${ARGN})
+  set_property(GLOBAL APPEND PROPERTY ZVP_SCENARIOS ${name})
 endfunction()
 
 zvp_scenario(ddr_bw)

@@ -1,0 +1,40 @@
+#include "ip/axi_timer/axi_timer.h"
+
+#include <stdexcept>
+
+#include "platform/sim/config.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+AxiTimerConfig read_axi_timer_config(Config& c, const std::string& s, const AxiTimerConfig& d) {
+  AxiTimerConfig x = d;
+  x.counter_width_bits = static_cast<unsigned>(
+      c.get_int(s + ".counter_width_bits", x.counter_width_bits, 8, 32, "Width of Timer"));
+  x.enable_timer1 = c.get_bool(s + ".enable_timer1", x.enable_timer1,
+                               "second timer (needed for the 64-bit cascade)");
+  try {
+    x.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
+  }
+  return x;
+}
+
+AxiTimer::AxiTimer(sc_core::sc_module_name name, ClockDomain& dom, const AxiTimerConfig& cfg)
+    : sc_module(name),
+      core(cfg),
+      s_axi_lite("s_axi_lite", core.regs(), &dom, dom.period() * 2.0),
+      dom_(dom) {
+  dom.engine().add(&core);
+}
+
+void AxiTimer::connect_irq(sc_core::sc_signal<bool>* interrupt) {
+  if (interrupt) dom_.add_irq([this] { return core.irq(); }, *interrupt);
+}
+
+void AxiTimer::register_stats(StatsRegistry& reg, const std::string& prefix) const {
+  core.register_stats(reg, prefix);
+}
+
+}  // namespace zvp

@@ -1,0 +1,2 @@
+add_library(zvp_ip_axis_infra STATIC axis_infra_core.cpp)
+target_link_libraries(zvp_ip_axis_infra PUBLIC zvp_sim)

@@ -1,0 +1,46 @@
+#include "ip/cnn_simd/cnn_simd.h"
+
+#include <stdexcept>
+
+#include "platform/sim/config.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+CnnSimdConfig read_cnn_simd_config(Config& c, const std::string& s, const CnnSimdConfig& d) {
+  CnnSimdConfig x = d;
+  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
+    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
+  };
+  x.t_m = u("t_m", x.t_m, 2, 32, "ifmaps processed in parallel (T_M, even)");
+  x.t_n = u("t_n", x.t_n, 2, 32, "ofmaps produced in parallel (T_N, even; PEs)");
+  x.n_dmac = u("n_dmac", x.n_dmac, 1, 4096, "DMACs per PE (N_DMAC)");
+  x.k_max = u("k_max", x.k_max, 3, 15, "largest kernel size the buffer and CE are built for");
+  x.fs_max = u("fs_max", x.fs_max, 3, 4096, "largest FS = W/2 the BRAM FIFOs are sized for");
+  x.dsp_budget = u("dsp_budget", x.dsp_budget, 1, 100000, "DSP slices of the device");
+  try {
+    x.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
+  }
+  return x;
+}
+
+CnnSimd::CnnSimd(sc_core::sc_module_name name, ClockDomain& dom, const CnnSimdConfig& cfg,
+                 AxisFifo& s_axis_ifmap, AxisFifo& s_axis_kernel, AxisFifo& m_axis_ofmap)
+    : sc_module(name),
+      core(cfg, s_axis_ifmap, s_axis_kernel, m_axis_ofmap),
+      s_axi_lite("s_axi_lite", core.regs(), &dom, dom.period() * 2.0),
+      dom_(dom) {
+  dom.engine().add(&core);
+}
+
+void CnnSimd::connect_irq(sc_core::sc_signal<bool>* introut) {
+  if (introut) dom_.add_irq([this] { return core.irq(); }, *introut);
+}
+
+void CnnSimd::register_stats(StatsRegistry& reg, const std::string& prefix) const {
+  core.register_stats(reg, prefix);
+}
+
+}  // namespace zvp

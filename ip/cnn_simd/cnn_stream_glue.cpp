@@ -1,0 +1,94 @@
+#include "ip/cnn_simd/cnn_stream_glue.h"
+
+#include <stdexcept>
+
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+namespace {
+uint8_t get_byte(const AxisBeat& b, unsigned i) {
+  return static_cast<uint8_t>(b.data[i / 8] >> (8 * (i % 8)));
+}
+void put_byte(AxisBeat& b, unsigned i, uint8_t v) {
+  b.data[i / 8] = (b.data[i / 8] & ~(0xFFull << (8 * (i % 8)))) | uint64_t{v} << (8 * (i % 8));
+}
+uint64_t keep_mask(unsigned bytes) { return bytes >= 64 ? ~0ull : (1ull << bytes) - 1; }
+}  // namespace
+
+AxisCombiner::AxisCombiner(std::vector<AxisFifo*> in, AxisFifo& out)
+    : in_(std::move(in)), out_(out), w_(in_.empty() ? 0 : in_[0]->width_bytes()) {
+  if (in_.empty()) throw std::invalid_argument("AxisCombiner: no inputs");
+  for (AxisFifo* f : in_)
+    if (f->width_bytes() != w_) throw std::invalid_argument("AxisCombiner: inputs of different widths");
+  if (out_.width_bytes() != w_ * in_.size())
+    throw std::invalid_argument("AxisCombiner: output width " + std::to_string(out_.width_bytes()) +
+                                " B, accepted N x input = " + std::to_string(w_ * in_.size()) + " B");
+}
+
+void AxisCombiner::tick(uint64_t) {
+  unsigned ready = 0;
+  for (AxisFifo* f : in_) ready += f->can_pop() ? 1 : 0;
+  if (ready == 0) return;
+  if (ready < in_.size()) {
+    ++wait_cycles;
+    return;
+  }
+  if (!out_.can_push()) {
+    ++stall_cycles;
+    return;
+  }
+  AxisBeat o;
+  o.keep = keep_mask(out_.width_bytes());
+  for (unsigned i = 0; i < in_.size(); ++i) {
+    AxisBeat b;
+    in_[i]->try_pop(b);
+    for (unsigned k = 0; k < w_; ++k) put_byte(o, i * w_ + k, get_byte(b, k));
+    if (i == 0) o.last = b.last, o.user = b.user;
+  }
+  out_.try_push(o);
+  ++beats;
+}
+
+void AxisCombiner::register_stats(StatsRegistry& reg, const std::string& p) const {
+  reg.counter(p + ".beats", &beats, "beats", "combined beats");
+  reg.counter(p + ".wait_cycles", &wait_cycles, "cycles",
+              "cycles some input streams had a beat and others did not");
+  reg.counter(p + ".stall_cycles", &stall_cycles, "cycles", "all inputs ready, output full");
+}
+
+AxisSplitter::AxisSplitter(AxisFifo& in, std::vector<AxisFifo*> out)
+    : in_(in), out_(std::move(out)), w_(out_.empty() ? 0 : out_[0]->width_bytes()) {
+  if (out_.empty()) throw std::invalid_argument("AxisSplitter: no outputs");
+  for (AxisFifo* f : out_)
+    if (f->width_bytes() != w_) throw std::invalid_argument("AxisSplitter: outputs of different widths");
+  if (in_.width_bytes() != w_ * out_.size())
+    throw std::invalid_argument("AxisSplitter: input width " + std::to_string(in_.width_bytes()) +
+                                " B, accepted N x output = " + std::to_string(w_ * out_.size()) + " B");
+}
+
+void AxisSplitter::tick(uint64_t) {
+  if (!in_.can_pop()) return;
+  for (AxisFifo* f : out_)
+    if (!f->can_push()) {
+      ++stall_cycles;
+      return;
+    }
+  AxisBeat b;
+  in_.try_pop(b);
+  for (unsigned i = 0; i < out_.size(); ++i) {
+    AxisBeat o;
+    o.keep = keep_mask(w_);
+    for (unsigned k = 0; k < w_; ++k) put_byte(o, k, get_byte(b, i * w_ + k));
+    o.last = b.last, o.user = b.user, o.dest = b.dest;
+    out_[i]->try_push(o);
+  }
+  ++beats;
+}
+
+void AxisSplitter::register_stats(StatsRegistry& reg, const std::string& p) const {
+  reg.counter(p + ".beats", &beats, "beats", "split beats");
+  reg.counter(p + ".stall_cycles", &stall_cycles, "cycles", "a beat waiting, an output full");
+}
+
+}  // namespace zvp

@@ -1,0 +1,164 @@
+#include "ip/stereo_refine/stereo_refine_core.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+using namespace stereo_pp_regs;
+
+void StereoRefineConfig::validate() const {
+  if (width < 5 || width > 8192)
+    throw std::invalid_argument("width = " + std::to_string(width) + ", accepted 5..8192");
+  if (height < 5 || height > 8192)
+    throw std::invalid_argument("height = " + std::to_string(height) + ", accepted 5..8192");
+  if (row_slots < 6 || row_slots > 64)
+    throw std::invalid_argument("row_slots = " + std::to_string(row_slots) + ", accepted 6..64");
+}
+
+StereoRefineCore::StereoRefineCore(const StereoRefineConfig& cfg, AxisFifo& s_axis,
+                                   AxisFifo& m_axis)
+    : cfg_(cfg), in_(s_axis), out_(m_axis), regs_("stereo_refine") {
+  cfg_.validate();
+  rows_.assign(static_cast<size_t>(cfg_.row_slots) * cfg_.width, 0);
+  hits_.assign(cfg_.width, 0);
+  ready_at_.assign(cfg_.height, kNever);
+  RegDef ctrl;
+  ctrl.name = "CTRL";
+  ctrl.rw_mask = kCtrlAutoRestart;
+  ctrl.on_write = [this](uint32_t, uint32_t v) {
+    if (v & kCtrlStart) start_pending_ = true;
+  };
+  ctrl.on_read = [this](uint32_t s) {
+    return s | (busy() ? kCtrlStart : 0) | (busy() ? 0 : kCtrlIdle) |
+           ((regs_.get(kStatus) & kStatusFrameDone) ? kCtrlDone : 0);
+  };
+  regs_.add(kCtrl, std::move(ctrl));
+  regs_.add(kStatus, RegDef{"STATUS", 0, 0, kStatusFrameDone, nullptr, nullptr});
+  RegDef fr{"FRAMES", 0, 0, 0, nullptr, nullptr};
+  fr.on_read = [this](uint32_t) { return static_cast<uint32_t>(frames); };
+  regs_.add(kFrames, std::move(fr));
+  regs_.add(kWidth, RegDef{"WIDTH", cfg_.width, 0, 0, nullptr, nullptr});
+  regs_.add(kHeight, RegDef{"HEIGHT", cfg_.height, 0, 0, nullptr, nullptr});
+}
+
+// Uniqueness check (candidate column c - d hit more than once: every such pixel is a hole) and
+// filling, as stereo_uniqueness_check + stereo_fill_holes on one row.
+void StereoRefineCore::check_and_fill(uint8_t* row) {
+  const unsigned m = cfg_.width;
+  const uint8_t inv = cfg_.invalid;
+  for (unsigned c = 0; c < m; ++c) {
+    if (row[c] == inv) continue;
+    const int cand = static_cast<int>(c) - row[c];
+    if (cand >= 0 && hits_[cand] > 1) row[c] = inv;
+  }
+  int prev = -1;
+  unsigned c = 0;
+  while (c < m) {
+    if (row[c] != inv) {
+      prev = row[c++];
+      continue;
+    }
+    unsigned e = c;
+    while (e < m && row[e] == inv) ++e;
+    const int next = e < m ? row[e] : -1;
+    const int v = std::max(prev, next);
+    for (unsigned k = c; k < e; ++k) row[k] = static_cast<uint8_t>(v < 0 ? 0 : v);
+    holes += e - c;
+    c = e;
+  }
+}
+
+uint8_t StereoRefineCore::median_at(unsigned r, unsigned c) const {
+  const int m = static_cast<int>(cfg_.width), n = static_cast<int>(cfg_.height);
+  uint8_t v[25];
+  int k = 0;
+  for (int dy = -2; dy <= 2; ++dy) {
+    const int rr = std::min(std::max(static_cast<int>(r) + dy, 0), n - 1);
+    const uint8_t* p = row_ptr(static_cast<unsigned>(rr));
+    for (int dx = -2; dx <= 2; ++dx) v[k++] = p[std::min(std::max(static_cast<int>(c) + dx, 0), m - 1)];
+  }
+  std::nth_element(v, v + 12, v + 25);
+  return v[12];
+}
+
+void StereoRefineCore::tick(uint64_t cycle) {
+  if (!running_) {
+    if (!start_pending_) return;
+    start_pending_ = false;
+    running_ = true;
+    in_row_ = in_col_ = out_row_ = out_col_ = 0;
+    std::fill(ready_at_.begin(), ready_at_.end(), kNever);
+    std::fill(hits_.begin(), hits_.end(), 0);
+    fill_free_ = 0;
+  }
+  ++busy_cycles;
+  const unsigned m = cfg_.width, n = cfg_.height;
+  // Median output: row r needs filled rows up to min(r+2, n-1).
+  if (out_row_ < n) {
+    const unsigned need = std::min(out_row_ + 2, n - 1);
+    if (ready_at_[need] <= cycle) {
+      if (!out_.can_push()) {
+        ++out_stall_cycles;
+      } else {
+        AxisBeat b;
+        b.data[0] = median_at(out_row_, out_col_);
+        b.keep = 1;
+        b.user = out_row_ == 0 && out_col_ == 0;
+        b.last = out_row_ + 1 == n && out_col_ + 1 == m;
+        out_.try_push(b);
+        ++pixels_out;
+        if (++out_col_ == m) out_col_ = 0, ++out_row_;
+      }
+    }
+  }
+  // Input: a row enters slot in_row % row_slots once the median is done with the row held there
+  // (the lowest row the median still reads is out_row - 2).
+  if (in_row_ < n && in_.can_pop()) {
+    const unsigned lowest = out_row_ >= 2 ? out_row_ - 2 : 0;
+    if (in_row_ >= lowest + cfg_.row_slots) {
+      ++slot_full_cycles;
+    } else {
+      AxisBeat b;
+      in_.try_pop(b);
+      uint8_t* row = &rows_[static_cast<size_t>(in_row_ % cfg_.row_slots) * m];
+      const uint8_t d = static_cast<uint8_t>(b.data[0]);
+      row[in_col_] = d;
+      if (d != cfg_.invalid) {
+        const int cand = static_cast<int>(in_col_) - d;
+        if (cand >= 0 && hits_[cand] < 2) ++hits_[cand];
+      }
+      ++pixels_in;
+      if (++in_col_ == m) {
+        // Row complete: the check+fill stage takes it when free, 2*m cycles per row.
+        check_and_fill(row);
+        const uint64_t begin = std::max(cycle + 1, fill_free_);
+        fill_free_ = begin + 2ull * m;
+        ready_at_[in_row_] = fill_free_;
+        std::fill(hits_.begin(), hits_.end(), 0);
+        in_col_ = 0, ++in_row_;
+      }
+    }
+  }
+  if (out_row_ == n) {
+    running_ = false;
+    ++frames;
+    regs_.set_bits(kStatus, kStatusFrameDone);
+    if (regs_.get(kCtrl) & kCtrlAutoRestart) start_pending_ = true;
+  }
+}
+
+void StereoRefineCore::register_stats(StatsRegistry& reg, const std::string& p) const {
+  reg.counter(p + ".frames", &frames, "frames", "refined maps");
+  reg.counter(p + ".pixels_in", &pixels_in, "pixels", "disparities accepted");
+  reg.counter(p + ".pixels_out", &pixels_out, "pixels", "refined disparities produced");
+  reg.counter(p + ".holes", &holes, "pixels", "disparities discarded by the uniqueness check");
+  reg.counter(p + ".busy_cycles", &busy_cycles, "cycles", "cycles inside frames");
+  reg.counter(p + ".out_stall_cycles", &out_stall_cycles, "cycles", "output stream full");
+  reg.counter(p + ".slot_full_cycles", &slot_full_cycles, "cycles",
+              "input held back: all row slots in use");
+}
+
+}  // namespace zvp

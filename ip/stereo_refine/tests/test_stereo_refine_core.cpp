@@ -1,0 +1,78 @@
+// StereoRefineCore against the golden stereo_refine() (uniqueness check, filling, 5x5 median),
+// and its streaming timing.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ip/stereo/stereo_algo.h"
+#include "ip/stereo_refine/stereo_refine_core.h"
+#include "platform/sim/cycle_engine.h"
+
+namespace {
+
+using namespace zvp;
+
+std::vector<uint8_t> noisy_map(unsigned w, unsigned h, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::vector<uint8_t> d(static_cast<size_t>(w) * h);
+  for (unsigned r = 0; r < h; ++r)
+    for (unsigned c = 0; c < w; ++c) {
+      unsigned v = (c / 9 + r / 5) % 32;
+      if (rng() % 5 == 0) v = rng() % 32;  // collisions for the uniqueness check
+      d[r * w + c] = static_cast<uint8_t>(v);
+    }
+  return d;
+}
+
+struct CoreRun {
+  std::vector<uint8_t> out;
+  uint64_t cycles = 0, first_out = 0;
+};
+
+CoreRun run_core(unsigned w, unsigned h, const std::vector<uint8_t>& in_px, unsigned src_interval) {
+  CycleEngine eng;
+  AxisFifo& in = eng.make_fifo("in", 1, 4);
+  AxisFifo& out = eng.make_fifo("out", 1, 4);
+  StereoRefineConfig cfg;
+  cfg.width = w, cfg.height = h;
+  StereoRefineCore core(cfg, in, out);
+  std::vector<AxisBeat> beats(in_px.size());
+  for (size_t i = 0; i < in_px.size(); ++i) beats[i].data[0] = in_px[i], beats[i].keep = 1;
+  VectorSource src(in, beats, src_interval);
+  VectorSink sink(out, 1, in_px.size());
+  eng.add(&src);
+  eng.add(&core);
+  eng.add(&sink);
+  core.start();
+  CoreRun r;
+  r.cycles = eng.run_until([&] { return sink.beats.size() >= in_px.size() && !core.busy(); },
+                           50ull * in_px.size() + 10000);
+  for (auto& b : sink.beats) r.out.push_back(static_cast<uint8_t>(b.data[0]));
+  if (!sink.cycles.empty()) r.first_out = sink.cycles.front();
+  EXPECT_EQ(sink.beats.front().user, 1u);
+  EXPECT_TRUE(sink.beats.back().last);
+  return r;
+}
+
+TEST(StereoRefineCore, BitExactWithGoldenRefinement) {
+  for (auto [w, h, seed] : {std::tuple{96u, 40u, 1u}, std::tuple{37u, 9u, 2u}, std::tuple{5u, 5u, 3u}}) {
+    const auto d = noisy_map(w, h, seed);
+    const auto ref = stereo_refine(d, w, h);
+    const CoreRun r = run_core(w, h, d, 1);
+    EXPECT_EQ(r.out, ref) << w << "x" << h;
+  }
+}
+
+TEST(StereoRefineCore, StreamsAtTheInputRateWithARowPipelineLatency) {
+  const unsigned w = 64, h = 16, interval = 4;  // a disparity every h = 4 cycles (Pl = 8)
+  const auto d = noisy_map(w, h, 5);
+  const CoreRun r = run_core(w, h, d, interval);
+  EXPECT_EQ(r.out, stereo_refine(d, w, h));
+  // First output after rows 0..2 are in (3 rows of input) and filled (2*m cycles).
+  EXPECT_GE(r.first_out, (3ull * w - 1) * interval + 2 * w);
+  EXPECT_LE(r.first_out, (3ull * w) * interval + 2 * w + 8);
+  // The frame ends 2*m (fill) + 3 rows (median rows n-3..n-1) after the last input.
+  EXPECT_LE(r.cycles, uint64_t(w) * h * interval + 2 * w + 3 * w + 16);
+}
+
+}  // namespace

@@ -1,0 +1,20 @@
+#include "ip/video/video_image.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace zvp {
+
+std::vector<uint8_t> load_luma(const std::string& path, unsigned width, unsigned height) {
+  cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  if (m.empty()) throw std::runtime_error("camera image '" + path + "' cannot be read");
+  if (m.cols != int(width) || m.rows != int(height))
+    cv::resize(m, m, cv::Size(int(width), int(height)), 0, 0, cv::INTER_AREA);
+  std::vector<uint8_t> y(size_t(width) * height);
+  for (unsigned r = 0; r < height; ++r)
+    for (unsigned c = 0; c < width; ++c) y[size_t(r) * width + c] = m.at<uint8_t>(int(r), int(c));
+  return y;
+}
+
+}  // namespace zvp

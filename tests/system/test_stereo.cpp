@@ -1,0 +1,140 @@
+// The stereo system (scenarios/stereo) end to end on small frames: the disparity map that the
+// PL writes to DDR equals stereo_algo bit for bit (the scenario compares it, and the refined
+// map, with the golden models and reports verify_errors), the accelerator's cycle count is
+// (n*m + latency)*h plus the cycles it was starved, with and without --vcd, and bad input
+// exits with code 2 naming the key.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+const std::string kBin = std::string(ZVP_BUILD_DIR) + "/scenarios/stereo";
+const std::string kAcc = std::string(ZVP_BUILD_DIR) + "/scenarios/stereo_accuracy";
+const std::string kData = std::string(ZVP_SOURCE_DIR) + "/tests/data/stereo/";
+// 96x40 frames from the Tsukuba pair, no rectification warp (the default camera is 640x480).
+const std::string kSmall =
+    " --set stereo.width=96 --set stereo.height=40 --set stereo.calibration=identity"
+    " --set stereo.frames=3";
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result run(const std::string& bin, const std::string& args) {
+  FILE* f = popen((bin + " " + args + " 2>&1").c_str(), "r");
+  Result r{-1, ""};
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
+  const int st = pclose(f);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+nlohmann::json run_json(const std::string& args, const std::string& name,
+                        const std::string& bin = kBin) {
+  const std::string path = std::string(ZVP_BUILD_DIR) + "/test_tmp_stereo_" + name + ".json";
+  std::remove(path.c_str());
+  Result r = run(bin, args + " --quiet --json " + path);
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::ifstream in(path);
+  nlohmann::json j;
+  if (in) in >> j;
+  return j;
+}
+
+double m(const nlohmann::json& j, const std::string& k) { return j["metrics"][k].get<double>(); }
+
+// (n*m + latency) * h, latency = m*(WT-1)/2 + (WT-1)/2 + m*(W-1)/2 + (W-1)/2 (Figure 3.7).
+uint64_t formula(uint64_t m_, uint64_t n, uint64_t wt, uint64_t w, uint64_t h) {
+  const uint64_t lat = m_ * (wt - 1) / 2 + (wt - 1) / 2 + m_ * (w - 1) / 2 + (w - 1) / 2;
+  return (n * m_ + lat) * h;
+}
+
+void expect_cycles(const nlohmann::json& j, uint64_t f) {
+  const double frames = m(j, "ips.stereo.frames");
+  EXPECT_EQ(frames, 3);
+  EXPECT_EQ(m(j, "accel_frame_cycles_formula"), f);
+  // Every cycle inside a frame is a loop cycle of the formula, a starved or a stalled one.
+  EXPECT_EQ(m(j, "ips.stereo.busy_cycles"),
+            frames * f + m(j, "ips.stereo.starve_cycles") + m(j, "ips.stereo.stall_cycles"));
+  // The DMAs feed the core faster than it reads: it waits only at frame starts (under 5 %).
+  EXPECT_LT(m(j, "ips.stereo.starve_cycles"), 0.05 * frames * f);
+  EXPECT_EQ(m(j, "ips.stereo.stall_cycles"), 0);
+}
+
+TEST(StereoSystem, SwVariantDisparityThroughDdrIsBitExactAndCyclesFollowTheFormula) {
+  nlohmann::json j = run_json(kSmall, "sw");
+  ASSERT_TRUE(j.contains("metrics"));
+  EXPECT_EQ(m(j, "verify_errors"), 0);
+  EXPECT_EQ(m(j, "verified_frames"), 2);
+  EXPECT_EQ(m(j, "frames_done"), 3);
+  expect_cycles(j, formula(96, 40, 5, 5, 16));
+  // Figure 3.15: T_disp is hidden, the period is T_rect + T_r (plus driver overhead).
+  const double period_ms = 1e3 / m(j, "fps");
+  EXPECT_GT(period_ms, m(j, "t_rect_ms") + m(j, "t_refine_ms"));
+  EXPECT_LT(period_ms, 1.05 * (m(j, "t_rect_ms") + m(j, "t_refine_ms")) + 0.05);
+  EXPECT_GT(m(j, "latency_first_ms"), 2 * m(j, "t_rect_ms") + m(j, "t_refine_ms") - 0.01);
+}
+
+TEST(StereoSystem, HwVariantBitExactAndSameCyclesWithVcd) {
+  const std::string args = kSmall + " --set stereo.variant=hw --set accel.pl=8";
+  nlohmann::json j = run_json(args, "hw");
+  ASSERT_TRUE(j.contains("metrics"));
+  EXPECT_EQ(m(j, "verify_errors"), 0);
+  const uint64_t f = formula(96, 40, 5, 5, 4);
+  expect_cycles(j, f);
+  const std::string vcd = std::string(ZVP_BUILD_DIR) + "/test_tmp_stereo.vcd";
+  nlohmann::json t = run_json(args + " --vcd " + vcd, "hw_vcd");
+  ASSERT_TRUE(t.contains("metrics"));
+  EXPECT_EQ(m(t, "verify_errors"), 0);
+  expect_cycles(t, f);
+  EXPECT_EQ(m(t, "ips.stereo.busy_cycles"), m(j, "ips.stereo.busy_cycles"));
+  EXPECT_EQ(m(t, "ips.stereo.last_frame_cycles"), m(j, "ips.stereo.last_frame_cycles"));
+  std::ifstream v(vcd);
+  EXPECT_TRUE(v.good());
+  // The result period is the accelerator's frame: (n*m + latency)*h at clk_op plus a few %.
+  const double frame_ms = f / (m(j, "accel_clock_mhz") * 1e3);
+  EXPECT_GT(m(j, "t_disp_ms"), 0.999 * frame_ms);
+  EXPECT_LT(m(j, "t_disp_ms"), 1.1 * frame_ms);
+}
+
+TEST(StereoSystem, BadInputExits2NamingTheProblem) {
+  struct Case {
+    std::string args, key;
+  } cases[] = {
+      {"--set stereo.right=" + kData + "cones_right.png", "stereo.right"},  // other size
+      {"--set accel.pl=3", "accel.pl"},                                     // 32 % 3 != 0
+      {"--set accel.wt=4", "accel.wt"},                                     // even window
+      {"--set accel.w=17", "accel.w"},                                      // oversized window
+      {"--set stereo.left=/nonexistent/left.png", "stereo.left"},           // missing file
+  };
+  for (const Case& c : cases) {
+    Result r = run(kBin, kSmall + " " + c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.key), std::string::npos) << c.args << "\n" << r.out;
+  }
+}
+
+TEST(StereoAccuracy, TsukubaErrorRatesNearTable31) {
+  nlohmann::json j = run_json("--set accuracy.sets=tsukuba", "acc", kAcc);
+  ASSERT_TRUE(j.contains("metrics"));
+  const double nonocc = m(j, "err_5_5_tsukuba_nonocc");
+  // Table 3.1 "New" WT = W = 5: 8.84 % nonocc; the model is within 1.5x of it.
+  EXPECT_GT(nonocc, 8.84 / 1.5);
+  EXPECT_LT(nonocc, 8.84 * 1.5);
+  EXPECT_GE(m(j, "err_5_5_tsukuba_all"), nonocc);
+  EXPECT_NE(j["details"]["S10"].get<std::string>().find("tsukuba"), std::string::npos);
+  Result bad = run(kAcc, "--set accuracy.wt=4");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("accuracy.wt"), std::string::npos) << bad.out;
+}
+
+}  // namespace
