@@ -308,11 +308,13 @@ int main(int argc, char** argv) {
   for (auto& r : rows) {
     std::string sim = cell(r["simulated"]);
     if (r["simulated"].is_null() && r.contains("detail")) sim = r["detail"].get<std::string>();
+    // The table keeps long details short; --json and --md carry them whole.
+    std::string sim_tab = sim.size() > 60 ? sim.substr(0, 57) + "..." : sim;
     std::string err = r["error_pct"].is_null() ? "-" : fmt(r["error_pct"].get<double>());
     std::string paper = cell(r["paper"]) + " " + r["unit"].get<std::string>();
     std::printf("%-4s %-12s %-28s %-22s %-22s %9s  %s\n", r["id"].get<std::string>().c_str(),
                 r["system"].get<std::string>().c_str(), r["metric"].get<std::string>().c_str(),
-                paper.c_str(), sim.c_str(), err.c_str(), r["basis"].get<std::string>().c_str());
+                paper.c_str(), sim_tab.c_str(), err.c_str(), r["basis"].get<std::string>().c_str());
     md << "| " << r["id"].get<std::string>() << " | " << r["system"].get<std::string>() << " | "
        << r["metric"].get<std::string>() << " | " << paper << " | " << sim << " | " << err
        << " | " << r["basis"].get<std::string>() << " |\n";
