@@ -2,3 +2,22 @@
 if(TARGET zvp_ip_cnn_simd_sc AND TARGET zvp_ip_axi_dma_sc AND TARGET zvp_fw_kernels)
   zvp_scenario(cnn_vgg16 zvp_ip_cnn_simd_sc zvp_ip_axi_dma_sc zvp_fw_kernels)
 endif()
+
+# Simulation speed of a full VGG-16 inference beside the plain int8 reference (no SystemC here:
+# it runs cnn_vgg16 as a child process).
+if(TARGET cnn_vgg16)
+  add_executable(cnn_bench cnn_bench.cpp)
+  target_link_libraries(cnn_bench PRIVATE zvp_ip_cnn_simd nlohmann_json::nlohmann_json)
+  target_compile_definitions(cnn_bench PRIVATE ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(cnn_bench cnn_vgg16)
+endif()
+
+# Full-pass regression (both devices, every layer's cycles and DDR bytes against
+# tests/data/cnn_simd/golden_vgg16_*.json): too long for the default suite, where the test skips
+# itself; run it with `ctest -L regression_full`.
+if(ZVP_BUILD_TESTS AND TARGET cnn_vgg16)
+  add_test(NAME cnn_vgg16_regression_full
+           COMMAND test_cnn_vgg16_full --gtest_filter=CnnVgg16Regression.*)
+  set_tests_properties(cnn_vgg16_regression_full PROPERTIES
+                       LABELS regression_full ENVIRONMENT ZVP_REGRESSION_FULL=1 TIMEOUT 900)
+endif()

@@ -1,8 +1,10 @@
 # Stereo vision system of thesis chapter 3 (Figure 3.5) and the accuracy study of Table 3.1.
 if(TARGET zvp_ip_stereo_sc AND TARGET zvp_ip_stereo_rect_sc AND TARGET zvp_ip_stereo_refine_sc
-   AND TARGET zvp_ip_axi_dma_sc AND TARGET zvp_ip_axi_timer_sc AND TARGET zvp_fw_kernels)
+   AND TARGET zvp_ip_axi_dma_sc AND TARGET zvp_ip_axi_timer_sc AND TARGET zvp_fw_kernels
+   AND TARGET zvp_ip_axi_vdma_sc AND TARGET zvp_ip_video_sc AND TARGET zvp_ip_stereo_capture_sc)
   zvp_scenario(stereo zvp_ip_stereo_sc zvp_ip_stereo_rect_sc zvp_ip_stereo_refine_sc
-               zvp_ip_axi_dma_sc zvp_ip_axi_timer_sc zvp_fw_kernels zvp_opencv)
+               zvp_ip_axi_dma_sc zvp_ip_axi_timer_sc zvp_ip_axi_vdma_sc zvp_ip_video_sc
+               zvp_ip_stereo_capture_sc zvp_fw_kernels zvp_opencv)
   target_compile_definitions(stereo PRIVATE ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 if(TARGET zvp_ip_stereo)

@@ -1,7 +1,6 @@
 #include "ip/axi_cdma/axi_cdma.h"
 
-#include <stdexcept>
-
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -9,9 +8,7 @@ namespace zvp {
 
 AxiCdmaConfig read_axi_cdma_config(Config& c, const std::string& s, const AxiCdmaConfig& d) {
   AxiCdmaConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.data_width_bits = u("data_width_bits", x.data_width_bits, 32, 1024, "memory-map data width");
   x.max_burst_beats = u("max_burst_beats", x.max_burst_beats, 2, 256, "maximum burst length");
   x.btt_width_bits = u("btt_width_bits", x.btt_width_bits, 8, 26, "BTT register width");
@@ -20,12 +17,7 @@ AxiCdmaConfig read_axi_cdma_config(Config& c, const std::string& s, const AxiCdm
       u("max_outstanding", x.max_outstanding, 1, 64, "bursts in flight per direction");
   x.fifo_bytes = u("fifo_bytes", x.fifo_bytes, 64, 1 << 20, "store-and-forward buffer in bytes");
   x.dre = c.get_bool(s + ".dre", x.dre, "Data Realignment Engine (byte-aligned addresses)");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 // The core has one AXI4 master: reads and writes share the socket, and the outstanding limit

@@ -1,7 +1,6 @@
 #include "ip/axi_dma/axi_dma.h"
 
-#include <stdexcept>
-
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -9,9 +8,7 @@ namespace zvp {
 
 AxiDmaConfig read_axi_dma_config(Config& c, const std::string& s, const AxiDmaConfig& d) {
   AxiDmaConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.mm_width_bits = u("mm_width_bits", x.mm_width_bits, 32, 1024, "memory-map data width");
   x.mm2s_stream_bits = u("mm2s_stream_bits", x.mm2s_stream_bits, 8, 512, "MM2S TDATA width");
   x.s2mm_stream_bits = u("s2mm_stream_bits", x.s2mm_stream_bits, 8, 512, "S2MM TDATA width");
@@ -20,12 +17,7 @@ AxiDmaConfig read_axi_dma_config(Config& c, const std::string& s, const AxiDmaCo
   x.max_outstanding = u("max_outstanding", x.max_outstanding, 1, 64, "bursts in flight per channel");
   x.fifo_bytes = u("fifo_bytes", x.fifo_bytes, 64, 1 << 20, "data FIFO per channel in bytes");
   x.dre = c.get_bool(s + ".dre", x.dre, "Data Realignment Engine (byte-aligned addresses)");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 AxiDma::AxiDma(sc_core::sc_module_name name, ClockDomain& dom, const AxiDmaConfig& cfg,

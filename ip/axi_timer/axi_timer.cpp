@@ -1,7 +1,6 @@
 #include "ip/axi_timer/axi_timer.h"
 
-#include <stdexcept>
-
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -13,12 +12,7 @@ AxiTimerConfig read_axi_timer_config(Config& c, const std::string& s, const AxiT
       c.get_int(s + ".counter_width_bits", x.counter_width_bits, 8, 32, "Width of Timer"));
   x.enable_timer1 = c.get_bool(s + ".enable_timer1", x.enable_timer1,
                                "second timer (needed for the 64-bit cascade)");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 AxiTimer::AxiTimer(sc_core::sc_module_name name, ClockDomain& dom, const AxiTimerConfig& cfg)

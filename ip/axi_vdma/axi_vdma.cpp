@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -9,9 +10,7 @@ namespace zvp {
 
 AxiVdmaConfig read_axi_vdma_config(Config& c, const std::string& s, const AxiVdmaConfig& d) {
   AxiVdmaConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.mm_width_bits = u("mm_width_bits", x.mm_width_bits, 32, 1024, "memory-map data width");
   x.mm2s_stream_bits = u("mm2s_stream_bits", x.mm2s_stream_bits, 8, 512, "MM2S TDATA width");
   x.s2mm_stream_bits = u("s2mm_stream_bits", x.s2mm_stream_bits, 8, 512, "S2MM TDATA width");
@@ -24,12 +23,7 @@ AxiVdmaConfig read_axi_vdma_config(Config& c, const std::string& s, const AxiVdm
   x.dre = c.get_bool(s + ".dre", x.dre, "Data Realignment Engine (byte-aligned addresses)");
   x.include_mm2s = c.get_bool(s + ".include_mm2s", x.include_mm2s, "MM2S channel present");
   x.include_s2mm = c.get_bool(s + ".include_s2mm", x.include_s2mm, "S2MM channel present");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 AxiVdma::AxiVdma(sc_core::sc_module_name name, ClockDomain& dom, const AxiVdmaConfig& cfg,

@@ -1,7 +1,6 @@
 #include "ip/cca_2dtable/cca_2dtable.h"
 
-#include <stdexcept>
-
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -19,13 +18,7 @@ Cca2dConfig read_cca2d_config(Config& c, const std::string& s, const Cca2dConfig
   x.registered_update_row =
       c.get_bool(s + ".registered_update_row", x.registered_update_row,
                  "Updating Row bus registered before the comparator (2 edges per evaluation)");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what() +
-                      " (key " + s + ".num_labels / width / height)");
-  }
-  return x;
+  return validated(x, s, " (key " + s + ".num_labels / width / height)");
 }
 
 // Watches the core after each of its edges (registered after it in the engine) and stamps the

@@ -1,7 +1,6 @@
 #include "ip/cca_onescan/cca_onescan.h"
 
-#include <stdexcept>
-
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -10,9 +9,7 @@ namespace zvp {
 CcaOneScanConfig read_cca_onescan_config(Config& c, const std::string& s,
                                          const CcaOneScanConfig& d) {
   CcaOneScanConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.max_width = u("max_width", x.max_width, 2, 16384, "line buffer size (synthesis maximum width)");
   x.max_height = u("max_height", x.max_height, 1, 16384, "synthesis maximum height");
   x.width = u("width", x.width, 2, 16384, "frame width m (WIDTH reset value)");
@@ -21,12 +18,7 @@ CcaOneScanConfig read_cca_onescan_config(Config& c, const std::string& s,
                  "N_L, Translator LUT / Features Table depth: a power of two (thesis: 64, 128, 256)");
   x.bbox = c.get_bool(s + ".bbox", x.bbox, "bounding boxes in the Features Table");
   x.centroid = c.get_bool(s + ".centroid", x.centroid, "coordinate sums (centroids)");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 CcaOneScan::CcaOneScan(sc_core::sc_module_name name, ClockDomain& dom,

@@ -463,7 +463,10 @@ void CnnReconfCore::tick(uint64_t cycle) {
     ++out_beats;
     ++out_count_;
   }
-  if (out_count_ == out_expected_) {
+  // The layer ends once its ofmaps left and the whole last frame was taken: positions below the
+  // last window (stride 2 leaves up to S-1 rows and columns unused) are read and dropped, so the
+  // ifmap stream ends clean (its DMA transfer completes) for the next layer.
+  if (out_count_ == out_expected_ && shifted_ >= positions_) {
     ++drain_cycles;
     busy_ = false;
     ++layers_done;
@@ -507,6 +510,8 @@ void CnnReconfCore::tick(uint64_t cycle) {
     else if (issued && !starved)
       ++hold_cycles;
   } else {
+    uint8_t pos[8];
+    if (shifted_ < positions_ && next_position(pos)) ++shifted_;  // unused tail of the last frame
     ++drain_cycles;
   }
   head_a_ = head_a_ + 1 == lat_cm_ ? 0 : head_a_ + 1;

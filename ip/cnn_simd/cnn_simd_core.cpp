@@ -5,6 +5,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "ip/cnn_simd/cnn_dsp.h"
 #include "platform/sim/stats.h"
 
@@ -13,6 +17,12 @@ namespace zvp {
 namespace r = cnn_simd_regs;
 
 namespace {
+// One register row shifts by one stage: p[tm + i] = p[i] for the n oldest-but-one values
+// (short, overlapping: an inlined backward loop instead of a memmove call).
+inline void shift_stages(uint16_t* p, unsigned n, unsigned tm) {
+  for (unsigned i = n; i-- > 0;) p[tm + i] = p[i];
+}
+
 [[noreturn]] void bad(const std::string& what, unsigned v, const std::string& accepted) {
   throw std::invalid_argument("cnn_simd: " + what + " = " + std::to_string(v) + ", accepted " +
                               accepted);
@@ -83,6 +93,8 @@ CnnSimdCore::CnnSimdCore(const CnnSimdConfig& cfg, AxisFifo& s_axis_ifmap,
   raux_.assign(tm, 0);
   tmp_.assign(tm, 0);
   kbank_.assign(static_cast<size_t>(km) * km * tm * tn, 0);
+  kbank16_.assign(kbank_.size(), 0);
+  win_.assign(static_cast<size_t>(km) * (km + 1) * tm, 0);
   ypack_.assign(static_cast<size_t>(km) * km * tm, 0);
   res_.assign(2 * tn, 0);
   rq_.assign(2 * tn, 0);
@@ -206,7 +218,10 @@ void CnnSimdCore::load_kernels() {
                            : static_cast<size_t>(kkt_) * cfg_.t_n;
   for (unsigned i = 0; i < 8; ++i) {
     const size_t off = static_cast<size_t>(kb_words_) * 8 + i;
-    if (off < bytes) kbank_[off] = static_cast<int8_t>(b.data[0] >> (8 * i));
+    if (off < bytes) {
+      kbank_[off] = static_cast<int8_t>(b.data[0] >> (8 * i));
+      kbank16_[off] = kbank_[off];
+    }
   }
   ++kb_words_;
   ++kernel_words;
@@ -238,26 +253,26 @@ void CnnSimdCore::buffer_shift(const AxisBeat* in) {
     const uint16_t* prev_last = &rows_[(static_cast<size_t>(row - 1) * st + st - 1) * tm];
     const unsigned f = row - 1;
     uint16_t* ram = &bram_[static_cast<size_t>(f) * cfg_.fs_max * tm];
-    std::memmove(rr + tm, rr, sizeof(uint16_t) * tm * (st - 1));
+    shift_stages(rr, tm * (st - 1), tm);
     if (occ_[f] == fifo_depth_) {  // BRAM read port: the entry written FS-(K-1) shifts ago
-      std::memcpy(rr, ram + static_cast<size_t>(raddr_[f]) * tm, sizeof(uint16_t) * tm);
+      std::copy_n(ram + static_cast<size_t>(raddr_[f]) * tm, tm, rr);
       raddr_[f] = raddr_[f] + 1 == fifo_depth_ ? 0 : raddr_[f] + 1;
       --occ_[f];
     } else {
-      std::memset(rr, 0, sizeof(uint16_t) * tm);
+      std::fill_n(rr, tm, uint16_t{0});
     }
-    std::memcpy(ram + static_cast<size_t>(waddr_[f]) * tm, prev_last, sizeof(uint16_t) * tm);
+    std::copy_n(prev_last, tm, ram + static_cast<size_t>(waddr_[f]) * tm);
     waddr_[f] = waddr_[f] + 1 == fifo_depth_ ? 0 : waddr_[f] + 1;
     ++occ_[f];
     if (occ_[f] > fifo_max_occ_) fifo_max_occ_ = occ_[f];
   }
   uint16_t* r0 = &rows_[0];
-  std::memmove(r0 + tm, r0, sizeof(uint16_t) * tm * (st - 1));
-  std::memcpy(r0, tmp_.data(), sizeof(uint16_t) * tm);
+  shift_stages(r0, tm * (st - 1), tm);
+  std::copy_n(tmp_.data(), tm, r0);
   ++shifted_;
 }
 
-void CnnSimdCore::compute_window(int32_t* res) {
+void CnnSimdCore::compute_window_packed(int32_t* res) {
   const unsigned tm = cfg_.t_m, tn = cfg_.t_n, k = lp_.k, st = k - 1;
   const int q = static_cast<int>(win_next_);
   const int rc = q / static_cast<int>(fs_), cc = q % static_cast<int>(fs_);
@@ -296,6 +311,134 @@ void CnnSimdCore::compute_window(int32_t* res) {
         acc = cnn_dsp::simd_add(acc, cnn_dsp::dsp48_guarded_product(ypack_[i], c[i]));
       hi += cnn_dsp::lane_hi(acc);
       lo += cnn_dsp::lane_lo(acc);
+    }
+    res[2 * n] = hi;      // column 2c
+    res[2 * n + 1] = lo;  // column 2c+1
+  }
+  dsp_macs += static_cast<uint64_t>(kkt_) * tn;
+}
+
+void CnnSimdCore::gather_window() {
+  // Generate Out Stream + SEPARATE as values: win_[s][j][m] is column j (0..K) of window row s
+  // of ifmap lane m, masked by Recognize Borders. Operand (s, t) of Figure 5.6 is
+  // (A, B) = (win_[s][t], win_[s][t+1]).
+  const unsigned tm = cfg_.t_m, k = lp_.k, st = k - 1, kp = k + 1;
+  const int q = static_cast<int>(win_next_);
+  const int rc = q / static_cast<int>(fs_), cc = q % static_cast<int>(fs_);
+  const int nr = static_cast<int>(nr_), h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  for (unsigned s = 0; s < k; ++s) {
+    int16_t* dst = &win_[static_cast<size_t>(s) * kp * tm];
+    const unsigned row = k - 1 - s;  // register row 0 holds the newest (bottom) window row
+    const int ir = rc + static_cast<int>(s) - nr;
+    if (ir < 0 || ir >= h) {
+      std::fill(dst, dst + static_cast<size_t>(kp) * tm, int16_t{0});
+      continue;
+    }
+    for (unsigned j = 0; j <= nr_; ++j) {
+      const uint16_t* pr = &rows_[(static_cast<size_t>(row) * st + (nr_ - j)) * tm];
+      int16_t* d0 = dst + static_cast<size_t>(2 * j) * tm;
+      int16_t* d1 = d0 + tm;
+      const int col = 2 * cc - nr + static_cast<int>(2 * j);
+      const bool ok0 = col >= 0 && col < w, ok1 = col + 1 >= 0 && col + 1 < w;
+#if defined(__SSE2__)
+      if (tm % 8 == 0) {
+        const __m128i lo8 = _mm_set1_epi16(0xFF);
+        const __m128i k0 = ok0 ? lo8 : _mm_setzero_si128();
+        const __m128i k1 = ok1 ? _mm_set1_epi16(-1) : _mm_setzero_si128();
+        for (unsigned m = 0; m < tm; m += 8) {
+          const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(pr + m));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(d0 + m), _mm_and_si128(x, k0));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(d1 + m), _mm_and_si128(_mm_srli_epi16(x, 8), k1));
+        }
+        continue;
+      }
+#endif
+      for (unsigned m = 0; m < tm; ++m) {
+        d0[m] = ok0 ? static_cast<int16_t>(pr[m] & 0xFF) : int16_t{0};
+        d1[m] = ok1 ? static_cast<int16_t>(pr[m] >> 8) : int16_t{0};
+      }
+    }
+  }
+}
+
+void CnnSimdCore::compute_window(int32_t* res) {
+  if (cfg_.bit_level_dsp) {
+    compute_window_packed(res);
+    return;
+  }
+  gather_window();
+  // T_N PEs: lane hi (column 2c) sums A x C, lane lo (column 2c+1) sums B x C over the K*K*T_M
+  // operands; see CnnSimdConfig::bit_level_dsp for why this equals the DMAC chains.
+  const unsigned tm = cfg_.t_m, tn = cfg_.t_n, k = lp_.k, kp = k + 1;
+  const int16_t* v = win_.data();
+#if defined(__SSE2__)
+  if (k == 3 && tm == 8) {
+    // The common case (every VGG-16 layer): the 12 window vectors stay in registers, two PEs
+    // share the horizontal sums.
+    __m128i w[12];
+    for (unsigned i = 0; i < 12; ++i) w[i] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + 8 * i));
+    for (unsigned n = 0; n < tn; n += 2) {
+      const int16_t* c0 = &kbank16_[static_cast<size_t>(n) * kkt_];
+      const int16_t* c1 = c0 + kkt_;
+      __m128i h0 = _mm_setzero_si128(), l0 = h0, h1 = h0, l1 = h0;
+      for (unsigned s = 0; s < 3; ++s)
+        for (unsigned t = 0; t < 3; ++t) {
+          const __m128i a = w[4 * s + t], b = w[4 * s + t + 1];
+          const __m128i x0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c0 + 8 * (3 * s + t)));
+          const __m128i x1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c1 + 8 * (3 * s + t)));
+          h0 = _mm_add_epi32(h0, _mm_madd_epi16(a, x0));
+          l0 = _mm_add_epi32(l0, _mm_madd_epi16(b, x0));
+          h1 = _mm_add_epi32(h1, _mm_madd_epi16(a, x1));
+          l1 = _mm_add_epi32(l1, _mm_madd_epi16(b, x1));
+        }
+      // 4x4 transpose-add: lanes (h0, l0, h1, l1).
+      const __m128i t0 = _mm_add_epi32(_mm_unpacklo_epi32(h0, l0), _mm_unpackhi_epi32(h0, l0));
+      const __m128i t1 = _mm_add_epi32(_mm_unpacklo_epi32(h1, l1), _mm_unpackhi_epi32(h1, l1));
+      const __m128i r = _mm_add_epi32(_mm_unpacklo_epi64(t0, t1), _mm_unpackhi_epi64(t0, t1));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(res + 2 * n), r);  // hi0, lo0, hi1, lo1
+    }
+    dsp_macs += static_cast<uint64_t>(kkt_) * tn;
+    return;
+  }
+#endif
+  for (unsigned n = 0; n < tn; ++n) {
+    const int16_t* c = &kbank16_[static_cast<size_t>(n) * kkt_];
+    int32_t hi = 0, lo = 0;
+#if defined(__SSE2__)
+    if (tm % 8 == 0) {
+      __m128i vh = _mm_setzero_si128(), vl = _mm_setzero_si128();
+      for (unsigned s = 0; s < k; ++s)
+        for (unsigned t = 0; t < k; ++t) {
+          const int16_t* a = v + (static_cast<size_t>(s) * kp + t) * tm;
+          const int16_t* cs = c + (static_cast<size_t>(s) * k + t) * tm;
+          for (unsigned m = 0; m < tm; m += 8) {
+            const __m128i cv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cs + m));
+            const __m128i av = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + m));
+            const __m128i bv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a + tm + m));
+            vh = _mm_add_epi32(vh, _mm_madd_epi16(av, cv));
+            vl = _mm_add_epi32(vl, _mm_madd_epi16(bv, cv));
+          }
+        }
+      // Horizontal sums of the four 32-bit lanes.
+      __m128i x = _mm_unpacklo_epi64(vh, vl);
+      __m128i y = _mm_unpackhi_epi64(vh, vl);
+      x = _mm_add_epi32(x, y);  // vh0+vh2, vh1+vh3, vl0+vl2, vl1+vl3
+      y = _mm_shuffle_epi32(x, _MM_SHUFFLE(2, 3, 0, 1));
+      x = _mm_add_epi32(x, y);
+      hi = _mm_cvtsi128_si32(x);
+      lo = _mm_cvtsi128_si32(_mm_shuffle_epi32(x, _MM_SHUFFLE(2, 2, 2, 2)));
+    } else
+#endif
+    {
+      for (unsigned s = 0; s < k; ++s)
+        for (unsigned t = 0; t < k; ++t) {
+          const int16_t* a = v + (static_cast<size_t>(s) * kp + t) * tm;
+          const int16_t* cs = c + (static_cast<size_t>(s) * k + t) * tm;
+          for (unsigned m = 0; m < tm; ++m) {
+            hi += int32_t{a[m]} * cs[m];
+            lo += int32_t{a[tm + m]} * cs[m];
+          }
+        }
     }
     res[2 * n] = hi;      // column 2c
     res[2 * n + 1] = lo;  // column 2c+1

@@ -33,6 +33,13 @@ struct CnnSimdConfig {
   unsigned k_max = 3;         // largest kernel the buffer and the CE are built for
   unsigned fs_max = 112;      // largest FS the BRAM FIFOs are sized for (W = 224)
   unsigned dsp_budget = 220;  // DSP slices of the device (XC7Z020: 220, XC7Z045: 900)
+  // How the SIMD CE is evaluated; the cycles are the same either way. true: every operand goes
+  // through the packed DSP48 model of cnn_dsp.h (dsp48_guarded_product, TWO24 chains). false
+  // (default): the lane sums are formed directly as 16-bit x 16-bit dot products. The two are
+  // equal for every input validate() admits: each product field is exact (the exact correction
+  // rule), and a DMAC chain of at most 2^(u/2-16) = 256 uint8 x int8 products (|p| <= 32640,
+  // 256 x 32640 < 2^23) never wraps its 24-bit lane (tested against each other).
+  bool bit_level_dsp = false;
 
   static CnnSimdConfig xc7z020() { return CnnSimdConfig{}; }
   static CnnSimdConfig xc7z045() {
@@ -107,6 +114,8 @@ class CnnSimdCore final : public Tickable {
   void advance(uint64_t cycle);
   void buffer_shift(const AxisBeat* in);
   void compute_window(int32_t* res);
+  void compute_window_packed(int32_t* res);
+  void gather_window();
   void reset_buffer();
   void emit_token(const int32_t* res, unsigned q, unsigned mg, unsigned ng, uint64_t cycle);
   void output_value(const uint8_t* pairs, unsigned q, unsigned ng, uint64_t cycle);
@@ -139,6 +148,7 @@ class CnnSimdCore final : public Tickable {
 
   // Store Kernels: one bank of K*K*T_M*T_N bytes in equation (15) order.
   std::vector<int8_t> kbank_;
+  std::vector<int16_t> kbank16_;  // the same coefficients widened (dot-product evaluation)
   unsigned kb_step_ = 0, kb_words_ = 0, kb_need_ = 0;
 
   // SIMD CE + Accumulate + R&Q pipeline: a ring of `depth_` stages.
@@ -150,6 +160,7 @@ class CnnSimdCore final : public Tickable {
   std::vector<Token> pipe_;
   std::vector<int32_t> pipe_val_;  // depth_ x 2*T_N
   std::vector<uint32_t> ypack_;    // K*K*T_M packed operands of the current window
+  std::vector<int16_t> win_;       // K rows x (K+1) columns x T_M values of the current window
   std::vector<int32_t> res_;       // 2*T_N
   std::vector<int32_t> accmem_;    // local memory: H*FS x 2*T_N partial sums
   std::vector<uint8_t> rq_;        // 2*T_N quantized values

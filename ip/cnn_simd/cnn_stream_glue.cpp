@@ -1,5 +1,6 @@
 #include "ip/cnn_simd/cnn_stream_glue.h"
 
+#include <cstring>
 #include <stdexcept>
 
 #include "platform/sim/stats.h"
@@ -7,13 +8,23 @@
 namespace zvp {
 
 namespace {
-uint8_t get_byte(const AxisBeat& b, unsigned i) {
+[[maybe_unused]] uint8_t get_byte(const AxisBeat& b, unsigned i) {
   return static_cast<uint8_t>(b.data[i / 8] >> (8 * (i % 8)));
 }
-void put_byte(AxisBeat& b, unsigned i, uint8_t v) {
+[[maybe_unused]] void put_byte(AxisBeat& b, unsigned i, uint8_t v) {
   b.data[i / 8] = (b.data[i / 8] & ~(0xFFull << (8 * (i % 8)))) | uint64_t{v} << (8 * (i % 8));
 }
 uint64_t keep_mask(unsigned bytes) { return bytes >= 64 ? ~0ull : (1ull << bytes) - 1; }
+// Copies n TDATA bytes from byte offset so of src to byte offset d of dst (bytes of d.. are 0).
+void copy_bytes(AxisBeat& dst, unsigned d, const AxisBeat& src, unsigned so, unsigned n) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  // TDATA byte i is byte i of the little-endian word array.
+  std::memcpy(reinterpret_cast<unsigned char*>(dst.data.data()) + d,
+              reinterpret_cast<const unsigned char*>(src.data.data()) + so, n);
+#else
+  for (unsigned k = 0; k < n; ++k) put_byte(dst, d + k, get_byte(src, so + k));
+#endif
+}
 }  // namespace
 
 AxisCombiner::AxisCombiner(std::vector<AxisFifo*> in, AxisFifo& out)
@@ -43,7 +54,7 @@ void AxisCombiner::tick(uint64_t) {
   for (unsigned i = 0; i < in_.size(); ++i) {
     AxisBeat b;
     in_[i]->try_pop(b);
-    for (unsigned k = 0; k < w_; ++k) put_byte(o, i * w_ + k, get_byte(b, k));
+    copy_bytes(o, i * w_, b, 0, w_);
     if (i == 0) o.last = b.last, o.user = b.user;
   }
   out_.try_push(o);
@@ -79,7 +90,7 @@ void AxisSplitter::tick(uint64_t) {
   for (unsigned i = 0; i < out_.size(); ++i) {
     AxisBeat o;
     o.keep = keep_mask(w_);
-    for (unsigned k = 0; k < w_; ++k) put_byte(o, k, get_byte(b, i * w_ + k));
+    copy_bytes(o, 0, b, i * w_, w_);
     o.last = b.last, o.user = b.user, o.dest = b.dest;
     out_[i]->try_push(o);
   }

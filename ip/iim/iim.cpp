@@ -1,7 +1,6 @@
 #include "ip/iim/iim.h"
 
-#include <stdexcept>
-
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -9,9 +8,7 @@ namespace zvp {
 
 IimConfig read_iim_config(Config& c, const std::string& s, const IimConfig& d) {
   IimConfig x = d;
-  auto u = [&](const char* k, uint32_t def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<uint32_t>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.width = u("width", x.width, 1, IimConfig::kMaxDim, "frame width m in pixels (even)");
   x.height = u("height", x.height, 1, IimConfig::kMaxDim, "frame height n in pixels (multiple of 4)");
   x.max_width = u("max_width", x.max_width, 2, IimConfig::kMaxDim,
@@ -20,12 +17,7 @@ IimConfig read_iim_config(Config& c, const std::string& s, const IimConfig& d) {
   x.out_bits = u("out_bits", x.out_bits, 1, 32, "bits of one IIM value in its 32-bit output lane");
   x.allow_narrow_output = c.get_bool(s + ".allow_narrow_output", x.allow_narrow_output,
                                      "accept out_bits below the eq. 13 width (values wrap, counted)");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 Iim::Iim(sc_core::sc_module_name name, ClockDomain& dom, const IimConfig& cfg, AxisFifo& s_axis,

@@ -1,42 +1,25 @@
 #include "ip/video/video.h"
 
-#include <stdexcept>
-
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 
 namespace zvp {
 
-namespace {
-template <class T>
-T checked(T x, const std::string& s) {
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
-}
-}  // namespace
-
 CameraConfig read_camera_config(Config& c, const std::string& s, const CameraConfig& d) {
   CameraConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.width = u("width", x.width, 2, 4096, "active pixels per line");
   x.height = u("height", x.height, 1, 4096, "active lines per frame");
   x.h_blank = u("h_blank", x.h_blank, 0, 65536, "blank pixel clocks after each line");
   x.v_blank = u("v_blank", x.v_blank, 0, 4096, "blank lines after each frame");
   x.frames = u("frames", x.frames, 0, 1000000, "frames to send (0 = forever)");
   x.pattern = u("pattern", x.pattern, 0, 1, "synthetic content: 0 ramp, 1 bars");
-  return checked(x, s);
+  return validated(x, s);
 }
 
 VideoOutConfig read_video_out_config(Config& c, const std::string& s, const VideoOutConfig& d) {
   VideoOutConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.h_active = u("h_active", x.h_active, 1, 4096, "active pixels per line");
   x.h_fp = u("h_fp", x.h_fp, 0, 4096, "horizontal front porch");
   x.h_sync = u("h_sync", x.h_sync, 1, 4096, "horizontal sync");
@@ -45,7 +28,7 @@ VideoOutConfig read_video_out_config(Config& c, const std::string& s, const Vide
   x.v_fp = u("v_fp", x.v_fp, 0, 4096, "vertical front porch");
   x.v_sync = u("v_sync", x.v_sync, 1, 4096, "vertical sync");
   x.v_bp = u("v_bp", x.v_bp, 0, 4096, "vertical back porch");
-  return checked(x, s);
+  return validated(x, s);
 }
 
 AxiIic::AxiIic(sc_core::sc_module_name name, ClockDomain& dom)

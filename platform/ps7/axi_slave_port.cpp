@@ -189,12 +189,17 @@ void AxiSlavePort::release_proc() {
     while (!q.empty() && fits(w, axi_of(*q.front().p).beats)) {
       Pending pd = q.front();
       q.pop_front();
-      st_.stall_cycles += static_cast<uint64_t>((now - pd.arrival) / period_);
-      AxiExt* e = nullptr;
-      pd.p->get_extension(e);
-      if (e) e->wait_time += now - pd.arrival;
+      // A burst may have been queued with an arrival still ahead of now (path latency in
+      // front of the port): it then waited for nothing.
+      const sc_time start = std::max(now, pd.arrival);
+      if (start > pd.arrival) {
+        st_.stall_cycles += static_cast<uint64_t>((start - pd.arrival) / period_);
+        AxiExt* e = nullptr;
+        pd.p->get_extension(e);
+        if (e) e->wait_time += start - pd.arrival;
+      }
       sc_time up;
-      if (forward(*pd.p, now, up)) respond(*pd.p, up - now);
+      if (forward(*pd.p, start, up)) respond(*pd.p, up - now);
     }
   }
   if (!releases_.empty()) release_ev_.notify(releases_.front().at - now);

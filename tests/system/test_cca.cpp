@@ -5,8 +5,6 @@
 // mismatch; these tests hold the exit codes, the counts, the cycle formulas and the timing.
 #include <gtest/gtest.h>
 
-#include <sys/stat.h>
-
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -14,56 +12,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scenario_run.h"
+
 namespace {
 
-const std::string kBin = std::string(ZVP_BUILD_DIR) + "/scenarios/";
-const std::string kCfg = std::string(ZVP_SOURCE_DIR) + "/scenarios/configs/";
-
-struct Result {
-  int code;
-  std::string out;
-};
-
-bool have(const std::string& bin) {
-  struct stat st;
-  return stat((kBin + bin).c_str(), &st) == 0;
-}
-
-Result run(const std::string& bin, const std::string& args) {
-  std::string cmd = kBin + bin + " " + args + " 2>&1";
-  FILE* f = popen(cmd.c_str(), "r");
-  Result r{-1, ""};
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
-  int st = pclose(f);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string tmp(const std::string& name) { return std::string(ZVP_BUILD_DIR) + "/test_tmp_cca_" + name; }
-
-nlohmann::json run_json(const std::string& bin, const std::string& args, const std::string& name) {
-  std::string path = tmp(name + ".json");
-  std::remove(path.c_str());
-  Result r = run(bin, args + " --quiet --json " + path);
-  EXPECT_EQ(r.code, 0) << r.out;
-  nlohmann::json j;
-  std::ifstream in(path);
-  if (in) in >> j;
-  return j;
-}
-
-double m(const nlohmann::json& j, const std::string& k) {
-  if (!j.contains("metrics") || !j["metrics"].contains(k)) {
-    ADD_FAILURE() << "metric " << k << " missing";
-    return -1;
-  }
-  return j["metrics"][k].get<double>();
-}
+using zvp::test::Result;
+const std::string& kCfg = zvp::test::kConfigDir;
+const zvp::test::ScenarioRunner sc("cca_");
+constexpr auto& m = zvp::test::metric;
 
 std::string pgm(const std::string& name, unsigned w, unsigned h, uint8_t fg, uint8_t odd_value) {
-  std::string path = tmp(name + ".pgm");
+  std::string path = sc.tmp(name + ".pgm");
   std::ofstream o(path, std::ios::binary);
   o << "P5\n" << w << " " << h << "\n255\n";
   for (unsigned i = 0; i < w * h; ++i) {
@@ -79,15 +38,16 @@ const std::string k2d = "--config " + kCfg + "cca2d_z7045_225_nl64.ini --set cca
 const std::string k1s = "--config " + kCfg + "cca1s_z7020_100_nl256.ini --set cca1s.width=64 --set cca1s.height=48 "
                         "--set cca1s.bbox=true --set cca1s.centroid=true ";
 
-#define NEED(bin) \
-  if (!have(bin)) GTEST_SKIP() << bin << " not built (configure with the axi_dma and cca IPs)"
+#define NEED(bin)                           \
+  if (!zvp::test::ScenarioRunner::built(bin)) \
+    GTEST_SKIP() << bin << " not built (configure with the axi_dma and cca IPs)"
 
 }  // namespace
 
 TEST(Cca2d, LabelsAndBoxesThroughDdrEqualTheFloodFill) {
   NEED("cca2d");
-  auto j = run_json("cca2d", k2d + "--set cca2d.num_labels=256 --set app.input=random --set app.density=0.06 "
-                    "--set app.frames=3", "2d_func");
+  auto j = sc.run_json("cca2d", k2d + "--set cca2d.num_labels=256 --set app.input=random --set app.density=0.06 "
+                       "--set app.frames=3", "2d_func");
   EXPECT_EQ(m(j, "verified_frames"), 3);  // nothing skipped: no overflow, binary input
   EXPECT_EQ(m(j, "verify_errors"), 0);
   EXPECT_GT(m(j, "boxes_checked"), 100);
@@ -99,8 +59,8 @@ TEST(Cca2d, LabelsAndBoxesThroughDdrEqualTheFloodFill) {
 
 TEST(Cca2d, GtsrbFramesAreLabeledCorrectly) {
   NEED("cca2d");
-  auto j = run_json("cca2d", "--config " + kCfg + "cca2d_z7045_225_nl64.ini --set app.frames=2 "
-                    "--set app.gtsrb_first=2", "2d_gtsrb");
+  auto j = sc.run_json("cca2d", "--config " + kCfg + "cca2d_z7045_225_nl64.ini --set app.frames=2 "
+                       "--set app.gtsrb_first=2", "2d_gtsrb");
   EXPECT_EQ(m(j, "verified_frames"), 2);
   EXPECT_EQ(m(j, "box_errors"), 0);
   EXPECT_GT(m(j, "objects"), 5);
@@ -112,8 +72,8 @@ TEST(Cca2d, GtsrbFramesAreLabeledCorrectly) {
 TEST(Cca2d, LabelingPassIsNmPlusTwoAndChainUpdateFollowsTheFormula) {
   NEED("cca2d");
   // Worst-case chain of 32 labels with N_L = 32: evaluations = 2L + N_L - 3 = 93, 2 edges each.
-  auto j = run_json("cca2d", k2d + "--set cca2d.num_labels=32 --set app.input=chain --set app.frames=1",
-                    "2d_chain");
+  auto j = sc.run_json("cca2d", k2d + "--set cca2d.num_labels=32 --set app.input=chain --set app.frames=1",
+                       "2d_chain");
   const double starve = m(j, "ips.cca.starve_cycles"), stall = m(j, "ips.cca.stall_cycles");
   EXPECT_EQ(m(j, "ips.cca.label_cycles"), 64 * 48 + 2 + starve + stall);
   // DMA0 keeps up: only the start-up (START is written before DMA0 is programmed over GP0,
@@ -129,16 +89,16 @@ TEST(Cca2d, LabelingPassIsNmPlusTwoAndChainUpdateFollowsTheFormula) {
 TEST(Cca2d, ResolutionIsHiddenBehindDma1ProgrammingUnlessTheSoftwareIsFaster) {
   NEED("cca2d");
   // As configured (the per-frame software of C2) the LUT is complete long before DMA1 starts.
-  auto a = run_json("cca2d", "--config " + kCfg + "cca2d_z7045_225_nl64.ini --set cca2d.width=128 "
-                    "--set cca2d.height=64 --set app.input=worst_mix --set app.gtsrb_scale=1 --set app.frames=2", "2d_hidden");
+  auto a = sc.run_json("cca2d", "--config " + kCfg + "cca2d_z7045_225_nl64.ini --set cca2d.width=128 "
+                       "--set cca2d.height=64 --set app.input=worst_mix --set app.gtsrb_scale=1 --set app.frames=2", "2d_hidden");
   EXPECT_EQ(m(a, "update_cycles"), 2 * (2 * 64 + 64 - 3));  // the chain frame is the last
   EXPECT_GT(m(a, "resolution_slack_us_min"), 5);
   EXPECT_EQ(m(a, "dma1_start_delay_us"), 0);
   // Without that software and with a long chain (N_L = 128: 2*(2*128+125) + 128 = 890 edges,
   // 3.96 us) DMA1 is programmed before Completion: the Slice holds DMA1's data back.
-  auto b = run_json("cca2d", "--config " + kCfg + "cca2d_z7045_225_nl64.ini --set cca2d.width=256 "
-                    "--set cca2d.height=128 --set cca2d.num_labels=128 --set app.input=chain "
-                    "--set app.frames=1 --set fw.app_cycles_per_frame=0", "2d_exposed");
+  auto b = sc.run_json("cca2d", "--config " + kCfg + "cca2d_z7045_225_nl64.ini --set cca2d.width=256 "
+                       "--set cca2d.height=128 --set cca2d.num_labels=128 --set app.input=chain "
+                       "--set app.frames=1 --set fw.app_cycles_per_frame=0", "2d_exposed");
   EXPECT_EQ(m(b, "update_cycles"), 2 * (2 * 128 + 128 - 3));
   EXPECT_LT(m(b, "resolution_slack_us_min"), 0);
   EXPECT_GT(m(b, "dma1_start_delay_us"), 1.0);
@@ -149,12 +109,12 @@ TEST(Cca2d, SameCyclesWithAndWithoutVcd) {
   NEED("cca2d");
   const std::string args = k2d + "--set app.input=random --set app.density=0.1 --set app.frames=2 "
                                  "--set cca2d.num_labels=128";
-  auto a = run_json("cca2d", args, "2d_novcd");
-  auto b = run_json("cca2d", args + " --vcd " + tmp("2d.vcd"), "2d_vcd");
+  auto a = sc.run_json("cca2d", args, "2d_novcd");
+  auto b = sc.run_json("cca2d", args + " --vcd " + sc.tmp("2d.vcd"), "2d_vcd");
   for (const char* k : {"frame_period_us", "ips.cca.label_cycles", "ips.cca.total_cycles", "update_cycles",
                         "ips.dma1.s2mm.busy_cycles"})
     EXPECT_EQ(m(a, k), m(b, k)) << k;
-  std::ifstream v(tmp("2d.vcd"));
+  std::ifstream v(sc.tmp("2d.vcd"));
   std::string s((std::istreambuf_iterator<char>(v)), std::istreambuf_iterator<char>());
   EXPECT_NE(s.find("lut_valid"), std::string::npos);
   EXPECT_NE(s.find("fw_phase"), std::string::npos);
@@ -162,24 +122,24 @@ TEST(Cca2d, SameCyclesWithAndWithoutVcd) {
 
 TEST(Cca2d, LabelOverflowIsCountedAndFlagged) {
   NEED("cca2d");
-  auto j = run_json("cca2d", k2d + "--set cca2d.num_labels=16 --set app.input=random --set app.density=0.3 "
-                    "--set app.frames=1", "2d_ovf");
+  auto j = sc.run_json("cca2d", k2d + "--set cca2d.num_labels=16 --set app.input=random --set app.density=0.3 "
+                       "--set app.frames=1", "2d_ovf");
   EXPECT_EQ(m(j, "overflow_frames"), 1);
   EXPECT_EQ(m(j, "status_overflow_last"), 1);
   EXPECT_GT(m(j, "ips.cca.overflows"), 0);
   EXPECT_EQ(m(j, "labels_used"), 16);
   EXPECT_EQ(m(j, "verified_frames"), 0);  // merged objects: documented, no reference
-  auto ok = run_json("cca2d", k2d + "--set cca2d.num_labels=128 --set app.input=random --set app.density=0.02 "
-                     "--set app.frames=1", "2d_noovf");
+  auto ok = sc.run_json("cca2d", k2d + "--set cca2d.num_labels=128 --set app.input=random --set app.density=0.02 "
+                        "--set app.frames=1", "2d_noovf");
   EXPECT_EQ(m(ok, "status_overflow_last"), 0);
 }
 
 TEST(Cca2d, ProvisionalOnlyModeRunsDma0Alone) {
   NEED("cca2d");
-  auto j = run_json("cca2d", "--config " + kCfg + "cca2d_prov_z7020_142.ini --set cca2d.width=64 "
-                    "--set cca2d.height=48 --set app.input=random --set app.density=0.02 --set app.frames=2 "
-                    "--set cca2d.num_labels=128",
-                    "2d_prov");
+  auto j = sc.run_json("cca2d", "--config " + kCfg + "cca2d_prov_z7020_142.ini --set cca2d.width=64 "
+                       "--set cca2d.height=48 --set app.input=random --set app.density=0.02 --set app.frames=2 "
+                       "--set cca2d.num_labels=128",
+                       "2d_prov");
   EXPECT_EQ(m(j, "ips.dma1.mm2s.bytes"), 0);
   EXPECT_EQ(m(j, "ips.cca.slice.beats"), 0);
   EXPECT_GT(m(j, "cycles_per_pixel"), 1.0);
@@ -188,22 +148,22 @@ TEST(Cca2d, ProvisionalOnlyModeRunsDma0Alone) {
 
 TEST(Cca2d, BadInputExits2) {
   NEED("cca2d");
-  Result r = run("cca2d", k2d + "--set cca2d.num_labels=48");
+  Result r = sc.run("cca2d", k2d + "--set cca2d.num_labels=48");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("num_labels"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("48"), std::string::npos) << r.out;
   const std::string nb = pgm("2d_nonbinary", 64, 48, 1, 2);
-  r = run("cca2d", k2d + "--set app.input=pgm --set app.pgm=" + nb);
+  r = sc.run("cca2d", k2d + "--set app.input=pgm --set app.pgm=" + nb);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find(nb), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("non-binary"), std::string::npos) << r.out;
   const std::string big = pgm("2d_big", 80, 48, 1, 1);
-  r = run("cca2d", k2d + "--set app.input=pgm --set app.pgm=" + big);
+  r = sc.run("cca2d", k2d + "--set app.input=pgm --set app.pgm=" + big);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("80x48"), std::string::npos) << r.out;
   // Streamed anyway, the core flags it: STATUS.BAD_PIXEL through the firmware.
-  auto j = run_json("cca2d", k2d + "--set app.input=pgm --set app.frames=1 --set app.check_input=false "
-                    "--set app.pgm=" + nb, "2d_badpx");
+  auto j = sc.run_json("cca2d", k2d + "--set app.input=pgm --set app.frames=1 --set app.check_input=false "
+                       "--set app.pgm=" + nb, "2d_badpx");
   EXPECT_EQ(m(j, "status_bad_pixel_last"), 1);
   EXPECT_EQ(m(j, "ips.cca.bad_pixels"), 1);
 }
@@ -211,14 +171,14 @@ TEST(Cca2d, BadInputExits2) {
 TEST(Cca1s, RecordsThroughDdrEqualModelAndOpenCvWhereTheAlgorithmIsExact) {
   NEED("cca1s");
   for (const char* d : {"0.05", "0.9"}) {
-    auto j = run_json("cca1s", k1s + "--set app.input=random --set app.frames=3 --set app.density=" +
-                      std::string(d), std::string("1s_") + d);
+    auto j = sc.run_json("cca1s", k1s + "--set app.input=random --set app.frames=3 --set app.density=" +
+                         std::string(d), std::string("1s_") + d);
     EXPECT_EQ(m(j, "model_mismatch_frames"), 0) << d;
     EXPECT_EQ(m(j, "opencv_mismatch_frames"), 0) << d;
     EXPECT_GT(m(j, "components"), 3) << d;
   }
-  auto g = run_json("cca1s", "--config " + kCfg + "cca1s_z7020_100_nl256.ini --set app.frames=2 "
-                    "--set cca1s.bbox=true --set cca1s.centroid=true", "1s_gtsrb");
+  auto g = sc.run_json("cca1s", "--config " + kCfg + "cca1s_z7020_100_nl256.ini --set app.frames=2 "
+                       "--set cca1s.bbox=true --set cca1s.centroid=true", "1s_gtsrb");
   EXPECT_EQ(m(g, "opencv_mismatch_frames"), 0);
   EXPECT_GT(m(g, "components"), 0);
 }
@@ -227,9 +187,9 @@ TEST(Cca1s, PublishedAlgorithmDivergesFromOpenCvOnSomeDenseFrames) {
   NEED("cca1s");
   // Known limitation (ip/cca_onescan/README.md): the hardware follows the published rules
   // bit-exactly (the model agrees on every frame), OpenCV disagrees on some 60 % frames.
-  auto j = run_json("cca1s", "--config " + kCfg + "cca1s_z7020_100_nl256.ini --set cca1s.width=32 "
-                    "--set cca1s.height=32 --set app.input=random --set app.density=0.6 --set app.frames=20",
-                    "1s_dense");
+  auto j = sc.run_json("cca1s", "--config " + kCfg + "cca1s_z7020_100_nl256.ini --set cca1s.width=32 "
+                       "--set cca1s.height=32 --set app.input=random --set app.density=0.6 --set app.frames=20",
+                       "1s_dense");
   EXPECT_EQ(m(j, "model_mismatch_frames"), 0);
   EXPECT_GT(m(j, "opencv_mismatch_frames"), 0);
   EXPECT_LT(m(j, "opencv_mismatch_frames"), 20);
@@ -237,7 +197,7 @@ TEST(Cca1s, PublishedAlgorithmDivergesFromOpenCvOnSomeDenseFrames) {
 
 TEST(Cca1s, FrameTimeIsNmPlusScanPlusLatency) {
   NEED("cca1s");
-  auto j = run_json("cca1s", k1s + "--set app.input=random --set app.density=0.1 --set app.frames=1", "1s_cyc");
+  auto j = sc.run_json("cca1s", k1s + "--set app.input=random --set app.density=0.1 --set app.frames=1", "1s_cyc");
   const double U = m(j, "labels_used_last");
   EXPECT_GT(U, 10);
   EXPECT_EQ(m(j, "ips.cca.busy_cycles"),
@@ -248,24 +208,24 @@ TEST(Cca1s, FrameTimeIsNmPlusScanPlusLatency) {
 
 TEST(Cca1s, OverflowAndBadInput) {
   NEED("cca1s");
-  auto j = run_json("cca1s", k1s + "--set cca1s.n_labels=8 --set app.input=random --set app.density=0.3 "
-                    "--set app.frames=1", "1s_ovf");
+  auto j = sc.run_json("cca1s", k1s + "--set cca1s.n_labels=8 --set app.input=random --set app.density=0.3 "
+                       "--set app.frames=1", "1s_ovf");
   EXPECT_EQ(m(j, "status_overflow_last"), 1);
   EXPECT_GT(m(j, "overflow_pixels_last"), 0);
   EXPECT_EQ(m(j, "labels_used_last"), 7);
-  Result r = run("cca1s", k1s + "--set cca1s.n_labels=100");
+  Result r = sc.run("cca1s", k1s + "--set cca1s.n_labels=100");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("n_labels"), std::string::npos) << r.out;
   const std::string nb = pgm("1s_nonbinary", 64, 48, 255, 128);
-  r = run("cca1s", k1s + "--set app.input=pgm --set app.pgm=" + nb);
+  r = sc.run("cca1s", k1s + "--set app.input=pgm --set app.pgm=" + nb);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("is 128"), std::string::npos) << r.out;
-  r = run("cca1s", k1s + "--set app.input=pgm --set app.pgm=" + pgm("1s_big", 64, 50, 255, 255));
+  r = sc.run("cca1s", k1s + "--set app.input=pgm --set app.pgm=" + pgm("1s_big", 64, 50, 255, 255));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("64x50"), std::string::npos) << r.out;
-  r = run("cca1s", k1s + "--set cca1s.width=700");
+  r = sc.run("cca1s", k1s + "--set cca1s.width=700");
   EXPECT_EQ(r.code, 2) << r.out;
-  auto b = run_json("cca1s", k1s + "--set app.input=pgm --set app.frames=1 --set app.check_input=false "
-                    "--set app.pgm=" + nb, "1s_badpx");
+  auto b = sc.run_json("cca1s", k1s + "--set app.input=pgm --set app.frames=1 --set app.check_input=false "
+                       "--set app.pgm=" + nb, "1s_badpx");
   EXPECT_EQ(m(b, "status_pixel_err_last"), 1);
 }

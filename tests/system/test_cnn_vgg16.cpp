@@ -236,3 +236,27 @@ TEST(CnnVgg16System, GoldenFirstLayerCycles) {
     for (auto& [k, v] : exp.items()) EXPECT_EQ(m(j, k), v.get<double>()) << cfg << " " << k;
   }
 }
+
+// The first layers of the full-pass golden files (tests/data/cnn_simd/golden_vgg16_*.json; the
+// whole pass is checked under ctest -L regression_full by test_cnn_vgg16_full.cpp): a run of the
+// first N layers gives exactly the cycles and DDR bytes those layers have in the full pass.
+TEST(CnnVgg16System, GoldenFullPassFirstLayers) {
+  const std::vector<std::pair<std::string, unsigned>> devs = {{"z7045", 2}, {"z7020", 1}};
+  const char* names[] = {"conv1_1", "conv1_2"};
+  for (const auto& [dev, n] : devs) {
+    std::ifstream gf(kData + "golden_vgg16_" + dev + ".json");
+    ASSERT_TRUE(gf.good()) << dev;
+    nlohmann::json g;
+    gf >> g;
+    nlohmann::json j = run_json("--config " + kCfg + g["config"].get<std::string>() + " --set net.conv_layers=" +
+                                    std::to_string(n) + " --set net.fc=none",
+                                "first_" + dev);
+    ASSERT_TRUE(j.contains("metrics")) << dev;
+    for (unsigned i = 0; i < n; ++i)
+      for (const char* k : {".cycles", ".ddr_bytes"}) {
+        const std::string key = std::string("layers.") + names[i] + k;
+        ASSERT_TRUE(g["metrics"].contains(key)) << dev << " " << key;
+        EXPECT_EQ(m(j, key), g["metrics"][key].get<double>()) << dev << " " << key;
+      }
+  }
+}

@@ -3,51 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "scenario_run.h"
+
 namespace {
 
-const std::string kBin = std::string(ZVP_BUILD_DIR) + "/scenarios/ddr_bw";
-const std::string kCfg = std::string(ZVP_SOURCE_DIR) + "/scenarios/configs/";
-
-struct Result {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-Result run(const std::string& args) {
-  std::string cmd = kBin + " " + args + " 2>&1";
-  FILE* f = popen(cmd.c_str(), "r");
-  Result r{-1, ""};
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
-  int st = pclose(f);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string tmp(const std::string& name) {
-  return std::string(ZVP_BUILD_DIR) + "/test_tmp_" + name;
-}
-
-nlohmann::json run_json(const std::string& args, const std::string& name) {
-  std::string path = tmp(name + ".json");
-  std::remove(path.c_str());
-  Result r = run(args + " --quiet --json " + path);
-  EXPECT_EQ(r.code, 0) << r.out;
-  std::ifstream in(path);
-  nlohmann::json j;
-  in >> j;
-  return j;
-}
-
-double m(const nlohmann::json& j, const std::string& k) { return j["metrics"][k].get<double>(); }
+using zvp::test::Result;
+const std::string& kCfg = zvp::test::kConfigDir;
+const zvp::test::ScenarioRunner sc("", "ddr_bw");
+constexpr auto& m = zvp::test::metric;
 
 // DDR3-1066 x32: 533.333 MHz x 2 x 4 B, sequential reads at 97 % (UG585).
 const double kDdrSeqLimit = 533.333e6 * 2 * 4 * 0.97 / 1e9;
@@ -55,7 +24,7 @@ const double kDdrSeqLimit = 533.333e6 * 2 * 4 * 0.97 / 1e9;
 }  // namespace
 
 TEST(Config, UnknownKeyExits2AndNamesIt) {
-  Result r = run("--config " + kCfg + "ddr_bw_single.ini --set ddr.clock_mhzz=400");
+  Result r = sc.run("--config " + kCfg + "ddr_bw_single.ini --set ddr.clock_mhzz=400");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("ddr.clock_mhzz"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("clock_mhz"), std::string::npos);
@@ -63,7 +32,7 @@ TEST(Config, UnknownKeyExits2AndNamesIt) {
 }
 
 TEST(Config, BadTypeExits2AndNamesKeyValueAndRange) {
-  Result r = run("--set ddr.clock_mhz=fast");
+  Result r = sc.run("--set ddr.clock_mhz=fast");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("ddr.clock_mhz"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("'fast'"), std::string::npos) << r.out;
@@ -71,57 +40,57 @@ TEST(Config, BadTypeExits2AndNamesKeyValueAndRange) {
 }
 
 TEST(Config, OutOfRangeExits2) {
-  Result r = run("--set tg.hp0.outstanding=0");
+  Result r = sc.run("--set tg.hp0.outstanding=0");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("tg.hp0.outstanding"), std::string::npos) << r.out;
 }
 
 TEST(Config, InconsistentValuesExit2) {
-  Result r = run("--set tg.hp0.burst_beats=256 --set tg.hp0.beat_bytes=32");
+  Result r = sc.run("--set tg.hp0.burst_beats=256 --set tg.hp0.beat_bytes=32");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("tg.hp0.burst_beats"), std::string::npos) << r.out;
 }
 
 TEST(Config, MissingFileAndBadOptionExit2) {
-  Result r = run("--config /nonexistent/x.ini");
+  Result r = sc.run("--config /nonexistent/x.ini");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("/nonexistent/x.ini"), std::string::npos);
-  Result r2 = run("--frobnicate");
+  Result r2 = sc.run("--frobnicate");
   EXPECT_EQ(r2.code, 2);
   EXPECT_NE(r2.out.find("--frobnicate"), std::string::npos);
-  Result r3 = run("--set novalue");
+  Result r3 = sc.run("--set novalue");
   EXPECT_EQ(r3.code, 2);
 }
 
 TEST(Config, FileErrorNamesTheFile) {
-  std::string path = tmp("bad.ini");
+  std::string path = sc.tmp("bad.ini");
   std::ofstream(path) << "[ddr]\nlatency_cycles = -5\n";
-  Result r = run("--config " + path);
+  Result r = sc.run("--config " + path);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find(path), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ddr.latency_cycles"), std::string::npos);
 }
 
 TEST(Config, OverridesWinAndAreEchoed) {
-  auto j = run_json("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.total_kb=512", "ovr");
+  auto j = sc.run_json("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.total_kb=512", "ovr");
   EXPECT_EQ(j["config"]["tg.hp0.total_kb"], "512");
   EXPECT_EQ(m(j, "ips.tg_hp0.bytes"), 512 * 1024);
-  Result d = run("--config " + kCfg + "ddr_bw_single.ini --set ddr.latency_cycles=33 --dump-config");
+  Result d = sc.run("--config " + kCfg + "ddr_bw_single.ini --set ddr.latency_cycles=33 --dump-config");
   EXPECT_EQ(d.code, 0);
   EXPECT_NE(d.out.find("latency_cycles = 33"), std::string::npos) << d.out;
 }
 
 // One master gets min(its demand, the limit of its path).
 TEST(Ddr, OneMasterGetsItsDemandOrItsPortLimit) {
-  auto j = run_json("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.rate_mbps=500", "one_a");
+  auto j = sc.run_json("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.rate_mbps=500", "one_a");
   EXPECT_NEAR(m(j, "ips.tg_hp0.gbps"), 0.5, 0.005);
-  auto k = run_json("--config " + kCfg + "ddr_bw_single.ini", "one_b");
+  auto k = sc.run_json("--config " + kCfg + "ddr_bw_single.ini", "one_b");
   EXPECT_NEAR(m(k, "ips.tg_hp0.gbps"), 1.2, 0.006);  // 64 bit x 150 MHz
   EXPECT_EQ(m(k, "ips.tg_hp0.stall_cycles") >= 0, true);
 }
 
 TEST(Ddr, FourSaturatingMastersShareTheLimitFairly) {
-  auto j = run_json("--config " + kCfg + "ddr_bw_4hp.ini", "four");
+  auto j = sc.run_json("--config " + kCfg + "ddr_bw_4hp.ini", "four");
   double total = m(j, "total_gbps");
   EXPECT_NEAR(total, kDdrSeqLimit, 0.01 * kDdrSeqLimit);
   EXPECT_LE(total, kDdrSeqLimit * 1.0001);
@@ -135,8 +104,8 @@ TEST(Ddr, FourSaturatingMastersShareTheLimitFairly) {
 }
 
 TEST(Ddr, SharedDdrPortSaturatesBeforeSeparatePorts) {
-  auto a = run_json("--config " + kCfg + "ddr_bw_hp0_hp1.ini", "hp01");
-  auto b = run_json("--config " + kCfg + "ddr_bw_hp0_hp2.ini", "hp02");
+  auto a = sc.run_json("--config " + kCfg + "ddr_bw_hp0_hp1.ini", "hp01");
+  auto b = sc.run_json("--config " + kCfg + "ddr_bw_hp0_hp2.ini", "hp02");
   double port_limit = 355e6 * 8 / 1e9;  // one controller port: 64 bit x DDR_2x
   EXPECT_NEAR(m(a, "total_gbps"), port_limit, 0.02 * port_limit);
   EXPECT_NEAR(m(b, "total_gbps"), 4.0, 0.04);  // both ports get their 2 GB/s
@@ -144,9 +113,9 @@ TEST(Ddr, SharedDdrPortSaturatesBeforeSeparatePorts) {
 }
 
 TEST(Sweep, OneCsvRowPerPointAndFailuresReported) {
-  std::string csv = tmp("sweep.csv");
-  Result r = run("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.total_kb=1024 --sweep "
-              "tg.hp0.rate_mbps=200,400 --sweep tg.hp0.outstanding=2,0 --jobs 2 --quiet --csv " + csv);
+  std::string csv = sc.tmp("sweep.csv");
+  Result r = sc.run("--config " + kCfg + "ddr_bw_single.ini --set tg.hp0.total_kb=1024 --sweep "
+                 "tg.hp0.rate_mbps=200,400 --sweep tg.hp0.outstanding=2,0 --jobs 2 --quiet --csv " + csv);
   EXPECT_EQ(r.code, 1) << r.out;  // outstanding=0 points fail
   std::ifstream in(csv);
   std::string line;
@@ -160,12 +129,12 @@ TEST(Sweep, OneCsvRowPerPointAndFailuresReported) {
 }
 
 TEST(Vcd, WrittenParsableAndTimingUnchanged) {
-  std::string vcd = tmp("trace.vcd");
+  std::string vcd = sc.tmp("trace.vcd");
   std::remove(vcd.c_str());
   std::string args = "--config " + kCfg + "ddr_bw_4hp.ini --set tg.hp0.total_kb=256 "
                      "--set tg.hp1.total_kb=256 --set tg.hp2.total_kb=256 --set tg.hp3.total_kb=256";
-  auto plain = run_json(args, "novcd");
-  auto traced = run_json(args + " --vcd " + vcd, "vcd");
+  auto plain = sc.run_json(args, "novcd");
+  auto traced = sc.run_json(args + " --vcd " + vcd, "vcd");
   std::ifstream in(vcd);
   ASSERT_TRUE(in.good());
   std::stringstream ss;

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -13,48 +12,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scenario_run.h"
+
 namespace {
 
-const std::string kBin = std::string(ZVP_BUILD_DIR) + "/scenarios/iim";
-const std::string kCfg = std::string(ZVP_SOURCE_DIR) + "/scenarios/configs/";
-
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  std::string cmd = kBin + " " + args + " 2>&1";
-  FILE* f = popen(cmd.c_str(), "r");
-  Result r{-1, ""};
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
-  int st = pclose(f);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string tmp(const std::string& name) { return std::string(ZVP_BUILD_DIR) + "/test_tmp_iim_" + name; }
-
-nlohmann::json run_json(const std::string& args, const std::string& name) {
-  const std::string path = tmp(name + ".json");
-  std::remove(path.c_str());
-  Result r = run(args + " --quiet --json " + path);
-  EXPECT_EQ(r.code, 0) << r.out;
-  std::ifstream in(path);
-  nlohmann::json j;
-  if (in) in >> j;
-  return j;
-}
-
-double m(const nlohmann::json& j, const std::string& k) {
-  if (!j.contains("metrics") || !j["metrics"].contains(k)) {
-    ADD_FAILURE() << "metric " << k << " missing";
-    return -1;
-  }
-  return j["metrics"][k].get<double>();
-}
+using zvp::test::Result;
+const std::string& kCfg = zvp::test::kConfigDir;
+const zvp::test::ScenarioRunner sc("iim_", "iim");
+constexpr auto& m = zvp::test::metric;
 
 std::vector<uint8_t> slurp(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -65,10 +30,10 @@ std::vector<uint8_t> slurp(const std::string& path) {
 // image computed here by eq. 8 (running sums), value by value. Returns the report.
 nlohmann::json run_and_compare(const std::string& args, const std::string& name, uint32_t w,
                                uint32_t h, uint32_t out_bits = 32) {
-  const std::string pre = tmp(name);
-  nlohmann::json j = run_json(args + " --set iim.width=" + std::to_string(w) + " --set iim.height=" +
-                                  std::to_string(h) + " --set frame.dump_prefix=" + pre,
-                              name);
+  const std::string pre = sc.tmp(name);
+  nlohmann::json j = sc.run_json(args + " --set iim.width=" + std::to_string(w) + " --set iim.height=" +
+                                     std::to_string(h) + " --set frame.dump_prefix=" + pre,
+                                 name);
   std::vector<uint8_t> in = slurp(pre + "_in.raw"), outb = slurp(pre + "_out.raw");
   EXPECT_EQ(in.size(), size_t(w) * h);
   EXPECT_EQ(outb.size(), size_t(w) * h * 4);
@@ -117,7 +82,7 @@ TEST(IimStandalone, ExactCyclesOnOtherSizesAndRepeatedFrames) {
 }
 
 TEST(IimStandalone, PaperFrameRateI1) {
-  nlohmann::json j = run_json(kStandalone, "sa_i1");
+  nlohmann::json j = sc.run_json(kStandalone, "sa_i1");
   EXPECT_EQ(m(j, "cycles_per_frame"), 38407);
   EXPECT_NEAR(m(j, "fps"), 3906.2, 3906.2 * 0.01);  // Table 3.4
 }
@@ -148,19 +113,19 @@ TEST(IimSystem, NarrowOutputWrapsAndFlagsOverflow) {
 }
 
 TEST(IimSystem, PaperFrameRateI2AndNoStallBelowTheOnset) {
-  nlohmann::json j = run_json(kSystem, "sys_i2");
+  nlohmann::json j = sc.run_json(kSystem, "sys_i2");
   EXPECT_NEAR(m(j, "fps"), 1692.7, 1692.7 * 0.03);  // Table 3.5
   EXPECT_GT(m(j, "bw.total_gbps"), 2.4);
   EXPECT_LT(m(j, "ddr_utilisation"), 0.9);
   // 60 MHz: the DDR keeps up, the accelerator never waits; the frame takes the ideal cycles.
-  nlohmann::json k = run_json(kSystem + " --set iim.clock_mhz=60", "sys_60");
+  nlohmann::json k = sc.run_json(kSystem + " --set iim.clock_mhz=60", "sys_60");
   EXPECT_EQ(m(k, "stall_cycles_per_frame"), 0);
   EXPECT_EQ(m(k, "cycles_per_frame"), 38407);
 }
 
 TEST(IimSystem, DdrHoldsTheAcceleratorBackAt150MHz) {
-  nlohmann::json j = run_json(kSystem + " --set iim.clock_mhz=150 --set iim.width=320 "
-                              "--set iim.height=240", "sys_150");
+  nlohmann::json j = sc.run_json(kSystem + " --set iim.clock_mhz=150 --set iim.width=320 "
+                                 "--set iim.height=240", "sys_150");
   EXPECT_GT(m(j, "stall_cycles_per_frame"), 1000);
   EXPECT_GT(m(j, "ddr_utilisation"), 0.95);
   // Bandwidth bound: well below clock / ideal cycles.
@@ -169,12 +134,12 @@ TEST(IimSystem, DdrHoldsTheAcceleratorBackAt150MHz) {
 
 TEST(IimSystem, VcdDoesNotChangeCycles) {
   const std::string a = kSystem + " --set iim.width=64 --set iim.height=16 --set run.frames=2";
-  nlohmann::json x = run_json(a, "vcd_off");
-  nlohmann::json y = run_json(a + " --vcd " + tmp("trace.vcd"), "vcd_on");
+  nlohmann::json x = sc.run_json(a, "vcd_off");
+  nlohmann::json y = sc.run_json(a + " --vcd " + sc.tmp("trace.vcd"), "vcd_on");
   EXPECT_EQ(m(x, "cycles_per_frame"), m(y, "cycles_per_frame"));
   EXPECT_EQ(m(x, "frame_period_us"), m(y, "frame_period_us"));
   EXPECT_EQ(m(x, "ips.iim0.stall_cycles"), m(y, "ips.iim0.stall_cycles"));
-  std::ifstream v(tmp("trace.vcd"));
+  std::ifstream v(sc.tmp("trace.vcd"));
   std::string s((std::istreambuf_iterator<char>(v)), std::istreambuf_iterator<char>());
   EXPECT_NE(s.find("s_axis_tvalid"), std::string::npos);
 }
@@ -186,7 +151,7 @@ TEST(IimSw, BitExactAndPaperTimeI3) {
 }
 
 TEST(IimConfig, OddWidthExits2) {
-  Result r = run(kStandalone + " --set iim.width=321");
+  Result r = sc.run(kStandalone + " --set iim.width=321");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("iim.width"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("321"), std::string::npos) << r.out;
@@ -195,27 +160,27 @@ TEST(IimConfig, OddWidthExits2) {
 }
 
 TEST(IimConfig, HeightNotMultipleOf4Exits2) {
-  Result r = run(kSystem + " --set iim.height=242");
+  Result r = sc.run(kSystem + " --set iim.height=242");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("iim.height"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("multiples of 4"), std::string::npos) << r.out;
 }
 
 TEST(IimConfig, TooNarrowOutputExits2) {
-  Result r = run(kSystem + " --set iim.out_bits=26");
+  Result r = sc.run(kSystem + " --set iim.out_bits=26");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("iim.out_bits"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("27"), std::string::npos) << r.out;  // eq. 13 for 640x480
 }
 
 TEST(IimConfig, InconsistentSystemValuesExit2) {
-  Result a = run(kSystem + " --set hp0.clock_mhz=100");
+  Result a = sc.run(kSystem + " --set hp0.clock_mhz=100");
   EXPECT_EQ(a.code, 2) << a.out;
   EXPECT_NE(a.out.find("hp0.clock_mhz"), std::string::npos) << a.out;
-  Result b = run(kSystem + " --set system.hp_ports=3");
+  Result b = sc.run(kSystem + " --set system.hp_ports=3");
   EXPECT_EQ(b.code, 2) << b.out;
   EXPECT_NE(b.out.find("system.hp_ports"), std::string::npos) << b.out;
-  Result c = run(kSystem + " --set run.mode=fast");
+  Result c = sc.run(kSystem + " --set run.mode=fast");
   EXPECT_EQ(c.code, 2) << c.out;
   EXPECT_NE(c.out.find("run.mode"), std::string::npos) << c.out;
 }

@@ -4,57 +4,19 @@
 // not depend on --vcd.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "scenario_run.h"
+
 namespace {
 
-const std::string kBin = std::string(ZVP_BUILD_DIR) + "/scenarios/";
-const std::string kCfg = std::string(ZVP_SOURCE_DIR) + "/scenarios/configs/";
-
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run(const std::string& bin, const std::string& args) {
-  std::string cmd = kBin + bin + " " + args + " 2>&1";
-  FILE* f = popen(cmd.c_str(), "r");
-  Result r{-1, ""};
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) r.out.append(buf, n);
-  int st = pclose(f);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-std::string tmp(const std::string& name) {
-  return std::string(ZVP_BUILD_DIR) + "/test_tmp_" + name;
-}
-
-nlohmann::json run_json(const std::string& bin, const std::string& args, const std::string& name) {
-  std::string path = tmp(name + ".json");
-  std::remove(path.c_str());
-  Result r = run(bin, args + " --quiet --json " + path);
-  EXPECT_EQ(r.code, 0) << r.out;
-  std::ifstream in(path);
-  nlohmann::json j;
-  if (in) in >> j;
-  return j;
-}
-
-double m(const nlohmann::json& j, const std::string& k) {
-  if (!j.contains("metrics") || !j["metrics"].contains(k)) {
-    ADD_FAILURE() << "no metric " << k;
-    return NAN;
-  }
-  return j["metrics"][k].get<double>();
-}
+using zvp::test::Result;
+const std::string& kCfg = zvp::test::kConfigDir;
+const zvp::test::ScenarioRunner sc("");
+constexpr auto& m = zvp::test::metric;
 
 // A 64x48 frame with short blanking on both sides, so that a run is a few ms simulated.
 const std::string kSmall =
@@ -68,7 +30,7 @@ const std::string kSmall =
 }  // namespace
 
 TEST(VdmaFrames, CameraFramesReachTheStoresAndTheDisplayIntact) {
-  nlohmann::json j = run_json("vdma_frames", kSmall + "--set frames.count=5", "vf_cam");
+  nlohmann::json j = sc.run_json("vdma_frames", kSmall + "--set frames.count=5", "vf_cam");
   EXPECT_EQ(m(j, "frames_captured"), 5);
   EXPECT_EQ(m(j, "store_verify_errors"), 0);
   EXPECT_EQ(m(j, "display_verify_errors"), 0);
@@ -81,7 +43,7 @@ TEST(VdmaFrames, CameraFramesReachTheStoresAndTheDisplayIntact) {
 }
 
 TEST(VdmaFrames, CaptureRateIsTheCameraFrameRate) {
-  nlohmann::json j = run_json("vdma_frames", kSmall + "--set frames.count=5", "vf_rate");
+  nlohmann::json j = sc.run_json("vdma_frames", kSmall + "--set frames.count=5", "vf_rate");
   // (64 + 16) x (48 + 4) pixel clocks at 3 MHz.
   const double fps = 3e6 / (80.0 * 52.0);
   EXPECT_NEAR(m(j, "capture_fps"), fps, fps * 1e-4);
@@ -96,12 +58,12 @@ TEST(VdmaFrames, CaptureRateIsTheCameraFrameRate) {
 
 TEST(VdmaFrames, ReplayFromDdrIsLimitedByTheSixteenBitStream) {
   nlohmann::json j =
-      run_json("vdma_frames",
-               "--config " + kCfg +
-                   "vdma_frames_ddr.ini --set frames.width=128 "
-                   "--set frames.height=64 --set frames.stride=512 --set frames.count=4 "
-                   "--set frames.display=false",
-               "vf_ddr");
+      sc.run_json("vdma_frames",
+                  "--config " + kCfg +
+                      "vdma_frames_ddr.ini --set frames.width=128 "
+                      "--set frames.height=64 --set frames.stride=512 --set frames.count=4 "
+                      "--set frames.display=false",
+                  "vf_ddr");
   EXPECT_EQ(m(j, "store_verify_errors"), 0);
   // One 16-bit beat per PL cycle: 128 x 64 cycles per frame at 150 MHz, plus the first
   // line's read round trip (frames do not overlap), well within one line.
@@ -114,24 +76,24 @@ TEST(VdmaFrames, ReplayFromDdrIsLimitedByTheSixteenBitStream) {
 
 TEST(VdmaFrames, CycleCountsDoNotDependOnVcd) {
   const std::string args = kSmall + "--set frames.count=3";
-  nlohmann::json a = run_json("vdma_frames", args, "vf_novcd");
-  nlohmann::json b = run_json("vdma_frames", args + " --vcd " + tmp("vf.vcd"), "vf_vcd");
+  nlohmann::json a = sc.run_json("vdma_frames", args, "vf_novcd");
+  nlohmann::json b = sc.run_json("vdma_frames", args + " --vcd " + sc.tmp("vf.vcd"), "vf_vcd");
   EXPECT_EQ(m(a, "frame_period_timer_counts"), m(b, "frame_period_timer_counts"));
   EXPECT_EQ(m(a, "frame_latency_ms_mean"), m(b, "frame_latency_ms_mean"));
   EXPECT_EQ(a["ips"]["vdma_out"]["mm2s"]["bytes"], b["ips"]["vdma_out"]["mm2s"]["bytes"]);
-  std::ifstream vcd(tmp("vf.vcd"));
+  std::ifstream vcd(sc.tmp("vf.vcd"));
   EXPECT_TRUE(vcd.good());
 }
 
 TEST(VdmaFrames, BadStrideExits2AndNamesTheKey) {
-  Result r = run("vdma_frames", "--set frames.stride=100");
+  Result r = sc.run("vdma_frames", "--set frames.stride=100");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("frames.stride"), std::string::npos) << r.out;
 }
 
 TEST(DmaLoopback, OneMegabyteIsBusLimitedOnHp0) {
   nlohmann::json j =
-      run_json("dma_loopback", "--config " + kCfg + "dma_loopback_1mb.ini", "dma1mb");
+      sc.run_json("dma_loopback", "--config " + kCfg + "dma_loopback_1mb.ini", "dma1mb");
   EXPECT_EQ(m(j, "verify_errors"), 0);
   EXPECT_EQ(m(j, "transfers_done"), 4);
   // 1 MB at 8 B per 150 MHz cycle each way: 873.81 us, plus the pipeline fill and the
@@ -143,8 +105,8 @@ TEST(DmaLoopback, OneMegabyteIsBusLimitedOnHp0) {
 
 TEST(DmaLoopback, CycleCountsDoNotDependOnVcd) {
   const std::string args = "--set loopback.bytes=65536 --set loopback.transfers=2";
-  nlohmann::json a = run_json("dma_loopback", args, "dma_novcd");
-  nlohmann::json b = run_json("dma_loopback", args + " --vcd " + tmp("dma.vcd"), "dma_vcd");
+  nlohmann::json a = sc.run_json("dma_loopback", args, "dma_novcd");
+  nlohmann::json b = sc.run_json("dma_loopback", args + " --vcd " + sc.tmp("dma.vcd"), "dma_vcd");
   EXPECT_EQ(m(a, "latency_us_mean"), m(b, "latency_us_mean"));
   EXPECT_EQ(m(a, "latency_us_first"), m(b, "latency_us_first"));
 }

@@ -106,6 +106,73 @@ TEST(StereoSystem, HwVariantBitExactAndSameCyclesWithVcd) {
   EXPECT_LT(m(j, "t_disp_ms"), 1.1 * frame_ms);
 }
 
+// Capture path of Figure 3.5 (stereo.source = camera): two 96x40 cameras at 12 MHz with 144
+// clocks of line and 20 lines of frame blanking -> Capture (luma) -> VDMA0/1 S2MM, the frames
+// captured feed the pipeline through VDMA0/1 MM2S, VDMA2 writes the result and shows it.
+const std::string kCam = kSmall + " --set stereo.source=camera --set camera.pclk_mhz=12"
+                                  " --set camera.h_blank=144 --set camera.v_blank=20";
+
+void expect_capture(const nlohmann::json& j) {
+  // The captured luma equals the camera image, nothing is lost on the way.
+  EXPECT_EQ(m(j, "capture_verify_errors"), 0);
+  EXPECT_EQ(m(j, "camera_pixels_lost"), 0);
+  EXPECT_EQ(m(j, "camera_frames_dropped"), 0);
+  EXPECT_EQ(m(j, "capture_lines_dropped"), 0);
+  EXPECT_EQ(m(j, "capture_vdma_line_errors"), 0);
+  EXPECT_EQ(m(j, "vdma_error_status"), 0);
+  EXPECT_GE(m(j, "frames_captured"), 3);
+  // One frame per (w + h_blank) * (h + v_blank) pixel clocks.
+  const double fps = 12e6 / ((96.0 + 144) * (40 + 20));
+  EXPECT_NEAR(m(j, "capture_fps"), fps, 1e-6 * fps);
+  // The display showed the last refined map.
+  EXPECT_GE(m(j, "display_frames_shown"), 1);
+  EXPECT_EQ(m(j, "display_verify_errors"), 0);
+  EXPECT_EQ(m(j, "display_underflow_pixels"), 0);
+}
+
+TEST(StereoSystem, CameraSwDisparityFromVdma2EqualsStereoAlgoOnCapturedFrames) {
+  nlohmann::json j = run_json(kCam, "cam_sw");
+  ASSERT_TRUE(j.contains("metrics"));
+  EXPECT_EQ(m(j, "source_camera"), 1);
+  // The map VDMA2 wrote (and the refined one) equal stereo_algo on the captured pair.
+  EXPECT_EQ(m(j, "verify_errors"), 0);
+  EXPECT_EQ(m(j, "verified_frames"), 2);
+  EXPECT_EQ(m(j, "frames_done"), 3);
+  expect_cycles(j, formula(96, 40, 5, 5, 16));
+  expect_capture(j);
+  // A small frame is rectified and refined faster than the camera delivers it: the results
+  // come at most at the capture rate.
+  EXPECT_LE(m(j, "fps"), 1.001 * m(j, "capture_fps"));
+}
+
+TEST(StereoSystem, CameraHwBitExactCameraRateAndSameCyclesWithVcd) {
+  const std::string args = kCam + " --set stereo.variant=hw --set accel.pl=8";
+  nlohmann::json j = run_json(args, "cam_hw");
+  ASSERT_TRUE(j.contains("metrics"));
+  EXPECT_EQ(m(j, "verify_errors"), 0);
+  EXPECT_EQ(m(j, "verified_frames"), 2);
+  expect_capture(j);
+  const uint64_t f = formula(96, 40, 5, 5, 4);
+  // AUTO_RESTART: a frame runs from the end of the previous one, so it includes the wait for
+  // the next captured pair; (n*m + latency)*h is its floor.
+  EXPECT_GE(m(j, "ips.stereo.last_frame_cycles"), f);
+  EXPECT_EQ(m(j, "ips.stereo.pixels_out"), 3 * 96 * 40);
+  // The PL is faster than the cameras: one result per captured frame.
+  EXPECT_NEAR(m(j, "fps"), m(j, "capture_fps"), 0.01 * m(j, "capture_fps"));
+  const std::string vcd = std::string(ZVP_BUILD_DIR) + "/test_tmp_stereo_cam.vcd";
+  nlohmann::json t = run_json(args + " --vcd " + vcd, "cam_hw_vcd");
+  ASSERT_TRUE(t.contains("metrics"));
+  EXPECT_EQ(m(t, "verify_errors"), 0);
+  // Everything decided during the run is identical (counters of the free-running cameras and
+  // display are snapshots at the end and are not compared).
+  for (const char* k : {"ips.stereo.last_frame_cycles", "ips.stereo.pixels_out", "fps", "t_disp_ms",
+                        "latency_first_ms", "capture_fps", "frames_captured", "ips.vdma2.s2mm.frames",
+                        "ips.vdma0.mm2s.frames", "ips.vdma2.mm2s.frames", "display_frames_shown"})
+    EXPECT_EQ(m(t, k), m(j, k)) << k;
+  std::ifstream v(vcd);
+  EXPECT_TRUE(v.good());
+}
+
 TEST(StereoSystem, BadInputExits2NamingTheProblem) {
   struct Case {
     std::string args, key;
@@ -115,6 +182,9 @@ TEST(StereoSystem, BadInputExits2NamingTheProblem) {
       {"--set accel.wt=4", "accel.wt"},                                     // even window
       {"--set accel.w=17", "accel.w"},                                      // oversized window
       {"--set stereo.left=/nonexistent/left.png", "stereo.left"},           // missing file
+      {"--set stereo.source=usb", "stereo.source"},                         // unknown source
+      {"--set stereo.source=camera --set camera.width=64", "camera.width"},  // other size
+      {"--set stereo.source=camera --set stereo.width=100", "stereo.width"}, // not bus aligned
   };
   for (const Case& c : cases) {
     Result r = run(kBin, kSmall + " " + c.args);

@@ -141,5 +141,6 @@ TEST(CnnReconfNetworks, VggSConvPassCycles) {
   }
   std::printf("[ BENCH    ] VGG-S CONV pass: %llu cycles = %.1f ms at 195 MHz\n",
               static_cast<unsigned long long>(total), total / 195e3);
-  EXPECT_EQ(total, 5784717u);  // regression
+  // regression (conv1, stride 2, reads and drops the unused tail of its last frame)
+  EXPECT_EQ(total, 5784923u);
 }

@@ -397,6 +397,45 @@ TEST(CnnSimdCore, StatsAreRegistered) {
   EXPECT_EQ(reg.get("cnn.out_beats"), 32.0);
 }
 
+// The dot-product evaluation of the SIMD CE (default) against the packed DSP48 model
+// (bit_level_dsp): the same ofmaps and the same cycle count, on random data and on the extreme
+// operands (ifmaps 0/255, coefficients -128/127), for the SSE paths (T_M = 8, K = 3 and K = 5)
+// and the scalar one (T_M = 4).
+TEST(CnnSimdCore, DotProductEvaluationEqualsPackedDsp48Model) {
+  struct Case {
+    CnnSimdConfig cfg;
+    Layer l;
+  };
+  std::vector<Case> cases;
+  cases.push_back({CnnSimdConfig::xc7z045(), make_layer(16, 8, 12, 20, 3, cr::Pool::kNone, 11, 21)});
+  Layer ext = make_layer(24, 8, 8, 16, 3, cr::Pool::kMax, 13, 22);
+  std::mt19937 rng(5);
+  for (auto& x : ext.ifm) x = (rng() & 1) ? 255 : 0;
+  for (auto& x : ext.kern) x = (rng() % 3 == 0) ? -128 : 127;
+  cases.push_back({CnnSimdConfig::xc7z045(), ext});
+  cases.push_back({wide_config(5), make_layer(8, 2, 10, 12, 5, cr::Pool::kNone, 12, 23)});
+  CnnSimdConfig tm4 = CnnSimdConfig::xc7z020();
+  tm4.t_m = 4;
+  cases.push_back({tm4, make_layer(6, 4, 8, 12, 3, cr::Pool::kAvg, 10, 24)});
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const Layer& l = cases[i].l;
+    CnnSimdConfig packed = cases[i].cfg;
+    packed.bit_level_dsp = true;
+    Harness fast(cases[i].cfg, l), slow(packed, l);
+    const uint64_t cf = fast.run(), cs = slow.run();
+    ASSERT_TRUE(fast.core->done() && slow.core->done()) << i;
+    EXPECT_EQ(cf, cs) << i;
+    EXPECT_EQ(fast.core->busy_cycles, slow.core->busy_cycles) << i;
+    const auto got = fast.result(l);
+    EXPECT_EQ(got, slow.result(l)) << i;
+    EXPECT_EQ(got, cr::conv_layer(l.ifm, l.kern, l.p.m, l.p.n, l.p.h, l.p.w, l.p.k, l.p.shift, l.p.pool))
+        << i;
+    size_t nonzero = 0;
+    for (uint8_t v : got) nonzero += v != 0;
+    EXPECT_GT(nonzero, got.size() / 8) << i;  // not all rectified away
+  }
+}
+
 // VGG-16-like layer 56x56x128 -> 128 (T_M = 8, T_N = 2): simulated cycles per wall second and the
 // wall time of the plain reference on the same layer; the results must agree.
 TEST(CnnSimdCore, BenchmarkVggLayer56x56x128) {

@@ -1,0 +1,214 @@
+// Firmware of the reconfigurable CNN system (thesis section 5.4.1, Figure 5.16): the layer
+// scheduler on the PS that writes the parameters of each CONV layer into the Config IP over
+// M_AXI_HPM0_FPD and programs DMA0 (ifmaps in on MM2S, ofmaps out on S2MM) and DMA1 (weights,
+// MM2S), layer after layer.
+//
+// DDR layout of a feature-map buffer for a layer of kernel K (T_M = 8, 4 or 2 ifmaps per group):
+// group g = ifmaps g*T_M .. g*T_M+T_M-1 is one frame of H*W positions of T_M bytes (byte m of
+// position p = ifmap g*T_M+m at p*T_M+m), at base + g*frame_stride, frame_stride = H*W*T_M
+// rounded up to the 8-byte stream beat (the core drops the rest of a frame's last beat). So the
+// M/T_M frames of one ofmap group's step sequence are ONE contiguous MM2S transfer, repeated
+// for every ofmap group. The ofmaps come back one 8-byte position per beat, ofmap group ng at
+// base + ng*H'*W'*8: exactly the T_M = 8 (K <= 3) ifmap layout of the next layer. A following
+// K = 4..7 layer needs 4- or 2-ifmap groups, which the AXI DMA in direct mode cannot gather
+// (no strided reads): the PS re-packs them (charged with the cost model), as it does for the
+// 3x3/3 poolings of VGG-S that the accelerator does not implement.
+// Weights of a layer: the T_N*T_M*K*K-coefficient blocks of cnn_reconf_layout.h in step order
+// (for ng, for mg), one DMA1 transfer per layer.
+#pragma once
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "firmware/drivers/axi_dma_driver.h"
+#include "firmware/hal/xil_io.h"
+#include "ip/cnn_reconf/cnn_reconf_core.h"
+#include "ip/cnn_reconf/cnn_reconf_layout.h"
+#include "ip/cnn_reconf/cnn_reconf_regs.h"
+#include "platform/ps7/ps7_cpu.h"
+#include "platform/sim/cost_model.h"
+
+namespace zvp {
+namespace fw {
+namespace cnn_reconf {
+
+// On Zynq UltraScale+ the PL window of M_AXI_HPM0_FPD starts at 0xA000_0000.
+struct SystemMap {
+  UINTPTR dma0_base = 0xA0000000;
+  UINTPTR dma1_base = 0xA0010000;
+  UINTPTR cnn_base = 0xA0020000;
+  unsigned irq_dma0_mm2s = 0, irq_dma0_s2mm = 1, irq_dma1_mm2s = 2, irq_cnn = 3;  // pl_ps_irq0
+  unsigned t_n = 8;
+};
+
+inline uint64_t frame_stride(const CnnReconfLayer& l) {
+  return (uint64_t{l.h} * l.w * l.tm() + 7) / 8 * 8;
+}
+inline uint64_t ifmap_bytes(const CnnReconfLayer& l) { return l.m_groups() * frame_stride(l); }
+inline uint64_t out_group_bytes(const CnnReconfLayer& l) { return uint64_t{l.out_h()} * l.out_w() * 8; }
+inline uint64_t ofmap_bytes(const CnnReconfLayer& l, unsigned t_n) {
+  return out_group_bytes(l) * (l.n / t_n);
+}
+
+// Packs maps [M][H][W] into the ifmap layout of layer l (the beats of cnn_reconf::ifmap_beat).
+inline std::vector<uint8_t> pack_ifmaps(const std::vector<uint8_t>& maps, const CnnReconfLayer& l) {
+  const unsigned tm = l.tm();
+  const uint64_t plane = uint64_t{l.h} * l.w, fs = frame_stride(l);
+  std::vector<uint8_t> b(ifmap_bytes(l), 0);
+  for (unsigned j = 0; j < l.m; ++j)
+    for (uint64_t p = 0; p < plane; ++p) b[(j / tm) * fs + p * tm + j % tm] = maps[j * plane + p];
+  return b;
+}
+// Ofmap layout (one 8-byte position per beat, ofmap groups of T_N) -> maps [N][H'][W'].
+inline std::vector<uint8_t> unpack_ofmaps(const std::vector<uint8_t>& b, const CnnReconfLayer& l,
+                                          unsigned t_n) {
+  const uint64_t plane = uint64_t{l.out_h()} * l.out_w();
+  std::vector<uint8_t> maps(plane * l.n);
+  for (unsigned o = 0; o < l.n; ++o)
+    for (uint64_t p = 0; p < plane; ++p) maps[o * plane + p] = b[(o / t_n) * plane * 8 + p * 8 + o % t_n];
+  return maps;
+}
+// Whether the ofmaps of `prev` are already the ifmap layout of `next` (T_M = 8 frames).
+inline bool layout_chains(const CnnReconfLayer& prev, const CnnReconfLayer& next, unsigned t_n) {
+  return t_n == 8 && next.tm() == 8 && next.m == prev.n && next.h == prev.out_h() &&
+         next.w == prev.out_w();
+}
+
+// Kernel blocks of a layer in step order; kern [N][M][K][K].
+inline std::vector<uint8_t> pack_kernels(const std::vector<int8_t>& kern, const CnnReconfLayer& l,
+                                         unsigned t_n) {
+  const unsigned beats = zvp::cnn_reconf::kernel_step_beats(l, t_n), mgs = l.m_groups();
+  std::vector<uint8_t> b;
+  b.reserve(size_t{beats} * 8 * mgs * (l.n / t_n));
+  for (unsigned ng = 0; ng < l.n / t_n; ++ng)
+    for (unsigned mg = 0; mg < mgs; ++mg)
+      for (unsigned q = 0; q < beats; ++q) {
+        const AxisBeat x = zvp::cnn_reconf::kernel_beat(kern, l, t_n, mg, ng, q);
+        for (unsigned i = 0; i < 8; ++i) b.push_back(static_cast<uint8_t>(x.data[0] >> (8 * i)));
+      }
+  return b;
+}
+
+// Instruction mix of a PS pass that reads `in` bytes from DDR, does `ops` element operations
+// (load + compare/select + address arithmetic each) and writes `out` bytes back.
+inline InstrMix ps_pass_mix(uint64_t in, uint64_t ops, uint64_t out) {
+  InstrMix m;
+  m.load = ops;
+  m.alu = 3 * ops;
+  m.branch = ops / 4;
+  m.store = out;
+  m.dram_read_bytes = in;
+  m.dram_write_bytes = out;
+  return m;
+}
+
+// The Config IP's registers (cnn_reconf_regs.h).
+class CnnReconfDriver {
+ public:
+  explicit CnnReconfDriver(UINTPTR base = 0) : base_(base) {}
+  uint32_t hw_config() const { return Xil_In32(base_ + cnn_reconf_regs::kHwConfig); }
+  void start(const CnnReconfLayer& l) {
+    namespace r = cnn_reconf_regs;
+    Xil_Out32(base_ + r::kM, l.m);
+    Xil_Out32(base_ + r::kN, l.n);
+    Xil_Out32(base_ + r::kH, l.h);
+    Xil_Out32(base_ + r::kW, l.w);
+    Xil_Out32(base_ + r::kK, l.k);
+    Xil_Out32(base_ + r::kStride, l.stride);
+    Xil_Out32(base_ + r::kPad, l.pad);
+    Xil_Out32(base_ + r::kPool, l.pool ? r::kPoolMax2x2 : r::kPoolNone);
+    Xil_Out32(base_ + r::kShift, l.shift);
+    Xil_Out32(base_ + r::kCtrl, r::kCtrlIrqEn | r::kCtrlStart);
+  }
+  uint32_t status() const { return Xil_In32(base_ + cnn_reconf_regs::kStatus); }
+  void ack(uint32_t bits) { Xil_Out32(base_ + cnn_reconf_regs::kStatus, bits); }
+  uint32_t cycles() const { return Xil_In32(base_ + cnn_reconf_regs::kCycles); }
+  uint32_t tm() const { return Xil_In32(base_ + cnn_reconf_regs::kTm); }
+  uint32_t steps() const { return Xil_In32(base_ + cnn_reconf_regs::kSteps); }
+
+ private:
+  UINTPTR base_;
+};
+
+struct LayerRun {
+  double t_start_s = 0, t_end_s = 0;  // PS timer: programming of the layer to its DONE IRQ
+  uint32_t cycles = 0;                // CYCLES register of the Config IP
+  uint32_t tm = 0, steps = 0;         // TM / STEPS registers read back
+  uint64_t mm2s_bytes = 0, s2mm_bytes = 0, kernel_bytes = 0;
+  uint32_t status = 0;
+};
+
+class LayerScheduler {
+ public:
+  LayerScheduler(Hal& hal, const SystemMap& map) : hal_(hal), map_(map), cnn_(map.cnn_base) {}
+
+  void init() {
+    AxiDmaDevCfg c0;
+    c0.base = map_.dma0_base;
+    if (dma0_.init(c0) != 0) throw std::runtime_error("DMA0 reset failed");
+    dma0_.intr_enable(axi_dma::kCrIocIrqEn | axi_dma::kCrErrIrqEn, DmaDir::kToDevice);
+    dma0_.intr_enable(axi_dma::kCrIocIrqEn | axi_dma::kCrErrIrqEn, DmaDir::kFromDevice);
+    AxiDmaDevCfg c1;
+    c1.base = map_.dma1_base;
+    c1.has_s2mm = false;
+    if (dma1_.init(c1) != 0) throw std::runtime_error("DMA1 reset failed");
+    dma1_.intr_enable(axi_dma::kCrIocIrqEn | axi_dma::kCrErrIrqEn, DmaDir::kToDevice);
+    if ((cnn_.hw_config() & 0xFF) != map_.t_n)
+      throw std::runtime_error("Config IP HWCONFIG does not match T_N of the firmware");
+  }
+
+  // One layer: the ifmaps at in_addr (layout above), the weight blocks at kern_addr, the
+  // ofmaps to out_addr. Per ofmap group one MM2S transfer of every ifmap frame and one S2MM
+  // transfer of the group's ofmaps (S2MM ends at each group's TLAST).
+  LayerRun run_layer(const CnnReconfLayer& l, uint64_t in_addr, uint64_t out_addr,
+                     uint64_t kern_addr, uint64_t kern_bytes, const std::string& name) {
+    LayerRun r;
+    const unsigned ngs = l.n / map_.t_n;
+    const uint32_t in_len = static_cast<uint32_t>(ifmap_bytes(l));
+    const uint32_t out_len = static_cast<uint32_t>(out_group_bytes(l));
+    r.t_start_s = hal_.now_s();
+    cnn_.start(l);
+    dma1_.simple_transfer(kern_addr, static_cast<uint32_t>(kern_bytes), DmaDir::kToDevice);
+    r.kernel_bytes = kern_bytes;
+    for (unsigned ng = 0; ng < ngs; ++ng) {
+      if (ng > 0) wait(dma0_, map_.irq_dma0_mm2s, DmaDir::kToDevice);
+      dma0_.simple_transfer(in_addr, in_len, DmaDir::kToDevice);
+      r.mm2s_bytes += in_len;
+      if (ng > 0) wait(dma0_, map_.irq_dma0_s2mm, DmaDir::kFromDevice);
+      dma0_.simple_transfer(out_addr + uint64_t{ng} * out_len, out_len, DmaDir::kFromDevice);
+      r.s2mm_bytes += out_len;
+    }
+    wait(dma0_, map_.irq_dma0_mm2s, DmaDir::kToDevice);
+    wait(dma0_, map_.irq_dma0_s2mm, DmaDir::kFromDevice);
+    wait(dma1_, map_.irq_dma1_mm2s, DmaDir::kToDevice);
+    hal_.wait_irq(map_.irq_cnn);
+    r.status = cnn_.status();
+    cnn_.ack(cnn_reconf_regs::kStatusDone | cnn_reconf_regs::kStatusErr);
+    r.cycles = cnn_.cycles();
+    r.tm = cnn_.tm();
+    r.steps = cnn_.steps();
+    r.t_end_s = hal_.now_s();
+    if (r.status & cnn_reconf_regs::kStatusErr)
+      throw std::runtime_error("Config IP refused layer " + name);
+    return r;
+  }
+
+ private:
+  void wait(AxiDmaDriver& d, unsigned irq, DmaDir dir) {
+    hal_.wait_irq(irq);
+    const uint32_t s = d.intr_get_irq(dir);
+    d.intr_ack(axi_dma::kSrIrqAll, dir);
+    if (s & axi_dma::kSrErrIrq) throw std::runtime_error("DMA error interrupt");
+  }
+
+  Hal& hal_;
+  SystemMap map_;
+  CnnReconfDriver cnn_;
+  AxiDmaDriver dma0_, dma1_;
+};
+
+}  // namespace cnn_reconf
+}  // namespace fw
+}  // namespace zvp

@@ -1,0 +1,46 @@
+#include "ip/cnn_reconf/cnn_reconf.h"
+
+#include <stdexcept>
+
+#include "platform/sim/config.h"
+#include "platform/sim/stats.h"
+
+namespace zvp {
+
+CnnReconfConfig read_cnn_reconf_config(Config& c, const std::string& s, const CnnReconfConfig& d) {
+  CnnReconfConfig x = d;
+  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
+    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
+  };
+  x.t_n = u("t_n", x.t_n, 1, 8, "CEs = ofmaps in parallel (T_N; one byte each in the 64-bit ofmap stream)");
+  x.k_max = u("k_max", x.k_max, 1, 7, "largest kernel size (the 50-register RegArray holds 7x7x2 bytes)");
+  x.w_max = u("w_max", x.w_max, 1, 4096, "widest ifmap the Line Shift Buffer is sized for");
+  x.h_max = u("h_max", x.h_max, 1, 4096, "tallest ifmap (Ofmaps store capacity w_max x h_max)");
+  x.netlist_eval = c.get_bool(s + ".netlist_eval", x.netlist_eval,
+                              "evaluate every ConvMAC DSP node (slow; same results as dot products)");
+  try {
+    x.validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
+  }
+  return x;
+}
+
+CnnReconf::CnnReconf(sc_core::sc_module_name name, ClockDomain& dom, const CnnReconfConfig& cfg,
+                     AxisFifo& s_axis_ifmap, AxisFifo& s_axis_kernel, AxisFifo& m_axis_ofmap)
+    : sc_module(name),
+      core(cfg, s_axis_ifmap, s_axis_kernel, m_axis_ofmap),
+      s_axi_lite("s_axi_lite", core.regs(), &dom, dom.period() * 2.0),
+      dom_(dom) {
+  dom.engine().add(&core);
+}
+
+void CnnReconf::connect_irq(sc_core::sc_signal<bool>* introut) {
+  if (introut) dom_.add_irq([this] { return core.irq(); }, *introut);
+}
+
+void CnnReconf::register_stats(StatsRegistry& reg, const std::string& prefix) const {
+  core.register_stats(reg, prefix);
+}
+
+}  // namespace zvp
