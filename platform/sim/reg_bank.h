@@ -6,7 +6,8 @@
 #pragma once
 #include <cstdint>
 #include <functional>
-#include <map>
+#include <stdexcept>
+#include <vector>
 #include <string>
 
 namespace zvp {
@@ -39,7 +40,7 @@ class RegBank {
   void set(uint32_t offset, uint32_t value);
   void set_bits(uint32_t offset, uint32_t bits) { set(offset, get(offset) | bits); }
   void clear_bits(uint32_t offset, uint32_t bits) { set(offset, get(offset) & ~bits); }
-  bool has(uint32_t offset) const { return regs_.count(offset) != 0; }
+  bool has(uint32_t offset) const { return find(offset) != nullptr; }
   const std::string& name() const { return name_; }
 
   uint64_t reads = 0, writes = 0, errors = 0;
@@ -49,35 +50,53 @@ class RegBank {
     RegDef def;
     uint32_t value = 0;
   };
+  // Registers sit at word offsets; a dense index keeps get()/set() cheap enough for cores that
+  // read their control and status registers every cycle.
+  Reg* find(uint32_t offset) {
+    const uint32_t w = offset >> 2;
+    return (offset & 3) || w >= index_.size() || index_[w] < 0 ? nullptr : &regs_[index_[w]];
+  }
+  const Reg* find(uint32_t offset) const { return const_cast<RegBank*>(this)->find(offset); }
+
   std::string name_;
-  std::map<uint32_t, Reg> regs_;
+  std::vector<Reg> regs_;
+  std::vector<int32_t> index_;  // word offset -> position in regs_, or -1
 };
 
 inline void RegBank::add(uint32_t offset, RegDef def) {
+  if (offset & 3) throw std::invalid_argument(name_ + ": register offset not word aligned");
+  if (offset >= (1u << 20)) throw std::invalid_argument(name_ + ": register offset beyond 1 MiB");
+  const uint32_t w = offset >> 2;
+  if (w >= index_.size()) index_.resize(w + 1, -1);
   Reg r;
   r.value = def.reset;
   r.def = std::move(def);
-  regs_[offset] = std::move(r);
+  if (index_[w] >= 0) {
+    regs_[index_[w]] = std::move(r);
+  } else {
+    index_[w] = static_cast<int32_t>(regs_.size());
+    regs_.push_back(std::move(r));
+  }
 }
 
 inline void RegBank::reset() {
-  for (auto& kv : regs_) kv.second.value = kv.second.def.reset;
+  for (auto& r : regs_) r.value = r.def.reset;
 }
 
 inline RegStatus RegBank::read(uint32_t offset, uint32_t& value) {
-  auto it = regs_.find(offset);
-  if ((offset & 3) || it == regs_.end()) {
+  Reg* r = find(offset);
+  if (!r) {
     ++errors;
     return RegStatus::AddressError;
   }
   ++reads;
-  value = it->second.def.on_read ? it->second.def.on_read(it->second.value) : it->second.value;
+  value = r->def.on_read ? r->def.on_read(r->value) : r->value;
   return RegStatus::Ok;
 }
 
 inline RegStatus RegBank::write(uint32_t offset, uint32_t value, uint32_t byte_strobe) {
-  auto it = regs_.find(offset);
-  if ((offset & 3) || it == regs_.end()) {
+  Reg* rp = find(offset);
+  if (!rp) {
     ++errors;
     return RegStatus::AddressError;
   }
@@ -85,7 +104,7 @@ inline RegStatus RegBank::write(uint32_t offset, uint32_t value, uint32_t byte_s
   uint32_t lanes = 0;
   for (int i = 0; i < 4; ++i)
     if (byte_strobe & (1u << i)) lanes |= 0xFFu << (8 * i);
-  Reg& r = it->second;
+  Reg& r = *rp;
   const RegDef& d = r.def;
   uint32_t v = r.value;
   v &= ~(value & d.w1c_mask & lanes);                       // write-1-to-clear
@@ -97,13 +116,12 @@ inline RegStatus RegBank::write(uint32_t offset, uint32_t value, uint32_t byte_s
 }
 
 inline uint32_t RegBank::get(uint32_t offset) const {
-  auto it = regs_.find(offset);
-  return it == regs_.end() ? 0 : it->second.value;
+  const Reg* r = find(offset);
+  return r ? r->value : 0;
 }
 
 inline void RegBank::set(uint32_t offset, uint32_t value) {
-  auto it = regs_.find(offset);
-  if (it != regs_.end()) it->second.value = value;
+  if (Reg* r = find(offset)) r->value = value;
 }
 
 }  // namespace zvp
