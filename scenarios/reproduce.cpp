@@ -181,6 +181,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::string tmp = tmpl, bindir = self_dir();
+  // Files the scenarios write (plots, CSV) go to one place, not to the caller's directory.
+  const std::string outdir = bindir + "/reproduce_out";
+  if (std::system(("mkdir -p '" + outdir + "'").c_str()) != 0) {
+    std::cerr << "reproduce: cannot create '" << outdir << "'\n";
+    return 1;
+  }
   for (auto& t : targets) {
     if (!only.empty() && !only.count(t["id"])) continue;
     auto it = how_by_id.find(t["id"]);
@@ -210,6 +216,7 @@ int main(int argc, char** argv) {
       args.insert(args.end(), {"--json", r.json_path, "--quiet"});
       pid_t pid = fork();
       if (pid == 0) {
+        if (chdir(outdir.c_str()) != 0) _exit(127);
         if (!std::freopen(r.log_path.c_str(), "w", stdout) ||
             !std::freopen(r.log_path.c_str(), "a", stderr))
           _exit(127);
@@ -324,6 +331,7 @@ int main(int argc, char** argv) {
     o << nlohmann::json{{"rows", rows}}.dump(2) << "\n";
   }
   if (!md_out.empty()) std::ofstream(md_out) << md.str();
+  if (!quiet) std::fprintf(stderr, "reproduce: files written by the scenarios are in %s\n", outdir.c_str());
   std::string rm = "rm -rf '" + tmp + "'";
   if (std::system(rm.c_str()) != 0) {
   }
