@@ -11,13 +11,3 @@ if(TARGET cnn_vgg16)
   target_compile_definitions(cnn_bench PRIVATE ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(cnn_bench cnn_vgg16)
 endif()
-
-# Full-pass regression (both devices, every layer's cycles and DDR bytes against
-# tests/data/cnn_simd/golden_vgg16_*.json): too long for the default suite, where the test skips
-# itself; run it with `ctest -L regression_full`.
-if(ZVP_BUILD_TESTS AND TARGET cnn_vgg16)
-  add_test(NAME cnn_vgg16_regression_full
-           COMMAND test_cnn_vgg16_full --gtest_filter=CnnVgg16Regression.*)
-  set_tests_properties(cnn_vgg16_regression_full PROPERTIES
-                       LABELS regression_full ENVIRONMENT ZVP_REGRESSION_FULL=1 TIMEOUT 900)
-endif()

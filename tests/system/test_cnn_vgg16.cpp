@@ -238,7 +238,7 @@ TEST(CnnVgg16System, GoldenFirstLayerCycles) {
 }
 
 // The first layers of the full-pass golden files (tests/data/cnn_simd/golden_vgg16_*.json; the
-// whole pass is checked under ctest -L regression_full by test_cnn_vgg16_full.cpp): a run of the
+// whole pass is checked by test_cnn_vgg16_full.cpp): a run of the
 // first N layers gives exactly the cycles and DDR bytes those layers have in the full pass.
 TEST(CnnVgg16System, GoldenFullPassFirstLayers) {
   const std::vector<std::pair<std::string, unsigned>> devs = {{"z7045", 2}, {"z7020", 1}};

@@ -2,12 +2,10 @@
 // bytes of every VGG-16 CONV layer, and the pass totals, on both devices against
 // tests/data/cnn_simd/golden_vgg16_{z7045,z7020}.json.
 //
-// One full pass takes longer than the test budget of the default suite (see the "Speed" section
-// of ip/cnn_simd/README.md), so in a plain `ctest` run this test is skipped; it runs under the
-// ctest label regression_full, which sets ZVP_REGRESSION_FULL=1:
-//   ctest -L regression_full --output-on-failure        (from the build directory)
-// The default suite checks the first layers of the same golden files (test_cnn_vgg16.cpp,
-// GoldenFullPassFirstLayers). Both passes run at the same time (two processes).
+// It is part of the default suite (about 15-90 s depending on machine load: see the "Speed"
+// section of ip/cnn_simd/README.md); `ctest -E CnnVgg16Regression` leaves it out. A shorter check
+// of the first layers against the same golden files is GoldenFullPassFirstLayers in
+// test_cnn_vgg16.cpp. Both passes run at the same time (two processes).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -34,9 +32,6 @@ nlohmann::json load(const std::string& path) {
 }  // namespace
 
 TEST(CnnVgg16Regression, FullPassPerLayerCyclesAndDdrBytes) {
-  const char* on = std::getenv("ZVP_REGRESSION_FULL");
-  if (!on || std::string(on) != "1")
-    GTEST_SKIP() << "full VGG-16 passes: run with ctest -L regression_full (ZVP_REGRESSION_FULL=1)";
   const std::vector<std::string> devs = {"z7045", "z7020"};
   std::vector<nlohmann::json> golden;
   std::vector<FILE*> procs;
