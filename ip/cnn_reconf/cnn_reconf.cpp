@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -9,21 +10,14 @@ namespace zvp {
 
 CnnReconfConfig read_cnn_reconf_config(Config& c, const std::string& s, const CnnReconfConfig& d) {
   CnnReconfConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.t_n = u("t_n", x.t_n, 1, 8, "CEs = ofmaps in parallel (T_N; one byte each in the 64-bit ofmap stream)");
   x.k_max = u("k_max", x.k_max, 1, 7, "largest kernel size (the 50-register RegArray holds 7x7x2 bytes)");
   x.w_max = u("w_max", x.w_max, 1, 4096, "widest ifmap the Line Shift Buffer is sized for");
   x.h_max = u("h_max", x.h_max, 1, 4096, "tallest ifmap (Ofmaps store capacity w_max x h_max)");
   x.netlist_eval = c.get_bool(s + ".netlist_eval", x.netlist_eval,
                               "evaluate every ConvMAC DSP node (slow; same results as dot products)");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 CnnReconf::CnnReconf(sc_core::sc_module_name name, ClockDomain& dom, const CnnReconfConfig& cfg,

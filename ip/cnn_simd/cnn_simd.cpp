@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -9,9 +10,7 @@ namespace zvp {
 
 CnnSimdConfig read_cnn_simd_config(Config& c, const std::string& s, const CnnSimdConfig& d) {
   CnnSimdConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.t_m = u("t_m", x.t_m, 2, 32, "ifmaps processed in parallel (T_M, even)");
   x.t_n = u("t_n", x.t_n, 2, 32, "ofmaps produced in parallel (T_N, even; PEs)");
   x.n_dmac = u("n_dmac", x.n_dmac, 1, 4096, "DMACs per PE (N_DMAC)");
@@ -21,12 +20,7 @@ CnnSimdConfig read_cnn_simd_config(Config& c, const std::string& s, const CnnSim
   x.bit_level_dsp = c.get_bool(s + ".bit_level_dsp", x.bit_level_dsp,
                                "evaluate every operand through the packed DSP48 model (slower; "
                                "same results and cycles)");
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 CnnSimd::CnnSimd(sc_core::sc_module_name name, ClockDomain& dom, const CnnSimdConfig& cfg,

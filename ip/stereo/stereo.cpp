@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 #include "platform/sim/stats.h"
 
@@ -9,9 +10,7 @@ namespace zvp {
 
 StereoCoreConfig read_stereo_config(Config& c, const std::string& s, const StereoCoreConfig& d) {
   StereoCoreConfig x = d;
-  auto u = [&](const char* k, unsigned def, int64_t lo, int64_t hi, const char* desc) {
-    return static_cast<unsigned>(c.get_int(s + "." + k, def, lo, hi, desc));
-  };
+  const UnsignedKeys u(c, s);
   x.wt = u("wt", x.wt, 3, 15, "support (transformation) window WT, odd 3..15");
   x.w = u("w", x.w, 3, 15, "aggregation window W, odd 3..15");
   x.dmin = u("dmin", x.dmin, 0, 255, "first disparity level");
@@ -28,12 +27,7 @@ StereoCoreConfig read_stereo_config(Config& c, const std::string& s, const Stere
   if (x.dmax >= x.dmin && x.dr() % x.pl != 0)
     c.fail(s + ".pl", "must divide dr = dmax - dmin + 1 = " + std::to_string(x.dr()) + ", got " +
                           std::to_string(x.pl));
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 Stereo::Stereo(sc_core::sc_module_name name, ClockDomain& dom, const StereoCoreConfig& cfg,

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 
 namespace zvp {
@@ -11,12 +12,7 @@ StereoCaptureConfig read_stereo_capture_config(Config& c, const std::string& s,
   StereoCaptureConfig x = d;
   x.width = static_cast<unsigned>(c.get_int(s + ".width", x.width, 1, 8192, "pixels per line"));
   x.height = static_cast<unsigned>(c.get_int(s + ".height", x.height, 1, 8192, "lines per frame"));
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 StereoCapture::StereoCapture(sc_core::sc_module_name name, ClockDomain& dom,

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "platform/sc/config_read.h"
 #include "platform/sim/config.h"
 
 namespace zvp {
@@ -11,12 +12,7 @@ StereoRefineConfig read_stereo_refine_config(Config& c, const std::string& s,
   StereoRefineConfig x = d;
   x.row_slots = static_cast<unsigned>(
       c.get_int(s + ".row_slots", x.row_slots, 6, 64, "disparity rows held (median + in flight)"));
-  try {
-    x.validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(std::string("config error: [") + s + "]: " + e.what());
-  }
-  return x;
+  return validated(x, s);
 }
 
 StereoRefine::StereoRefine(sc_core::sc_module_name name, ClockDomain& dom,
