@@ -55,6 +55,9 @@ foreach(_d ${_ip_dirs})
   endif()
 endforeach()
 
+# The block-design builder links every IP that is built.
+add_subdirectory(platform/design)
+
 option(ZVP_FIRMWARE "Build the PS firmware kernels" ON)
 if(ZVP_FIRMWARE AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/firmware/CMakeLists.txt)
   add_subdirectory(firmware)

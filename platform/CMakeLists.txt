@@ -11,6 +11,7 @@ add_library(zvp_platform STATIC
   sc/clock_domain.cpp
   sc/axis_cdc.cpp
   sc/traffic_gen.cpp
+  sc/traffic_gen_block.cpp
   sc/elab_checks.cpp
   sc/scenario.cpp)
 target_include_directories(zvp_platform PUBLIC ${CMAKE_SOURCE_DIR})

@@ -6,14 +6,14 @@ function(zvp_scenario name)
   set_property(GLOBAL APPEND PROPERTY ZVP_SCENARIOS ${name})
 endfunction()
 
-zvp_scenario(ddr_bw)
+zvp_scenario(ddr_bw zvp_design)
 
 # Each system adds its binaries in scenarios/<system>.cmake.
 file(GLOB _scenario_cmake ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(_f ${_scenario_cmake})
   include(${_f})
 endforeach()
-zvp_scenario(dma_loopback zvp_ip_axi_dma_sc)
+zvp_scenario(dma_loopback zvp_design)
 
 # The paper reproduction driver: plain C++, runs the scenario binaries as child processes.
 add_executable(reproduce reproduce.cpp)

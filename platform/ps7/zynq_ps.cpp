@@ -71,6 +71,23 @@ sc_core::sc_time ZynqPs::min_latency(unsigned port, unsigned bytes) const {
   return sp.min_latency(ddr.min_latency(bytes));
 }
 
+unsigned ZynqPs::port_index(const std::string& port) {
+  if (port == "acp") return 4;
+  if (port.size() == 3 && port.compare(0, 2, "hp") == 0 && port[2] >= '0' && port[2] <= '3')
+    return static_cast<unsigned>(port[2] - '0');
+  throw std::invalid_argument("no PS slave port '" + port + "' (hp0..hp3, acp)");
+}
+
+std::string ZynqPs::port_title(const std::string& port) {
+  const unsigned i = port_index(port);
+  return i < 4 ? "S_AXI_HP" + std::to_string(i) : "S_AXI_ACP";
+}
+
+const SlavePortParams& ZynqPs::port_params(const std::string& port) const {
+  const unsigned i = port_index(port);
+  return i < 4 ? p_.hp[i] : p_.acp;
+}
+
 sc_core::sc_time ZynqPs::lookahead(unsigned port) const {
   const AxiSlavePort& sp = port < 4 ? s_axi_hp[port] : s_axi_acp;
   return ddr.decision_latency() + sp.period() * double(sp.params().resp_latency_cycles);

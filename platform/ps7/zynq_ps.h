@@ -43,6 +43,10 @@ class ZynqPs final : public sc_core::sc_module {
   static constexpr uint64_t kGp0Base = 0x40000000, kGp1Base = 0x80000000;
 
   const ZynqParams& params() const { return p_; }
+  // A PS slave port by its design name: hp0..hp3 or acp.
+  const SlavePortParams& port_params(const std::string& port) const;
+  static unsigned port_index(const std::string& port);  // hp0..hp3 -> 0..3, acp -> 4
+  static std::string port_title(const std::string& port);  // "S_AXI_HP0" ...
   // Lower bound of the request-to-response time through HP port i (or the ACP for i = 4).
   sc_core::sc_time min_latency(unsigned port, unsigned bytes) const;
   // Minimum time from the DDR controller's decision on a burst to its completion at the PL

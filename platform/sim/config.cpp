@@ -180,6 +180,10 @@ void Config::load_file(const std::string& path, int depth, const std::string& fr
   files_.push_back(path);
 }
 
+void Config::add_default(const std::string& key, const std::string& value, const std::string& origin) {
+  if (!raw_.count(key) && !defaults_.count(key)) defaults_[key] = Raw{value, origin};
+}
+
 void Config::add_override(const std::string& a) {
   auto eq = a.find('=');
   if (eq == std::string::npos || eq == 0 || a.substr(0, eq).find('.') == std::string::npos)
@@ -196,7 +200,18 @@ void Config::add_override(const std::string& a) {
 
 const Config::Raw* Config::raw(const std::string& key) const {
   auto it = raw_.find(key);
-  return it == raw_.end() ? nullptr : &it->second;
+  if (it != raw_.end()) return &it->second;
+  auto d = defaults_.find(key);
+  return d == defaults_.end() ? nullptr : &d->second;
+}
+
+void Config::load_defaults(const std::string& path) {
+  Config layer;
+  layer.load_file(path, 0, "");
+  for (auto& kv : layer.raw_)
+    if (!raw_.count(kv.first) && !defaults_.count(kv.first))
+      defaults_[kv.first] = Raw{kv.second.value, "design file '" + path + "'"};
+  files_.push_back(path);
 }
 
 void Config::bad(const std::string& key, const Raw& r, const std::string& accepted) const {

@@ -38,6 +38,13 @@ class Config {
   // "section.key=value".
   void add_override(const std::string& assignment);
   void set_default_origin(const std::string& o) { origin_default_ = o; }
+  // Loads an INI file as a layer of defaults (e.g. a system's default block design): its keys
+  // apply only where no file or --set gives the key, and keys of it that nothing reads are not
+  // errors (a design may be cut down by the user's own keys).
+  void load_defaults(const std::string& path);
+  // One default of that kind, set by the system (e.g. an accelerator's frame size that follows
+  // the input image): applies unless a file, --set or an earlier default gives the key.
+  void add_default(const std::string& key, const std::string& value, const std::string& origin);
 
   int64_t get_int(const std::string& key, int64_t def, int64_t min, int64_t max,
                   const std::string& desc);
@@ -60,6 +67,8 @@ class Config {
                               const std::string& desc, bool prefix = false);
 
   bool has(const std::string& key) const { return raw_.count(key) != 0; }
+  // Given in a file, with --set or by a layer of defaults (load_defaults).
+  bool has_value(const std::string& key) const { return raw(key) != nullptr; }
   // Every key given in a file or with --set.
   std::vector<std::string> keys_given() const {
     std::vector<std::string> v;
@@ -102,6 +111,7 @@ class Config {
               const std::string& desc, bool given);
 
   std::map<std::string, Raw> raw_;
+  std::map<std::string, Raw> defaults_;  // load_defaults() layers
   std::map<std::string, Used> used_;
   std::vector<std::string> order_;
   std::vector<std::string> files_;
