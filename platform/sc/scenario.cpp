@@ -20,9 +20,19 @@
 namespace zvp {
 
 void ScenarioEnv::report_progress(const std::string& what) const {
-  if (!progress) return;
-  std::fprintf(stderr, "\r[%10.3f ms] %s\033[K", sc_core::sc_time_stamp().to_seconds() * 1e3,
-               what.c_str());
+  if (progress) {
+    std::fprintf(stderr, "\r[%10.3f ms] %s\033[K", sc_core::sc_time_stamp().to_seconds() * 1e3,
+                 what.c_str());
+    std::fflush(stderr);
+    return;
+  }
+  if (!progress_lines) return;
+  // stderr is a file or a pipe: one line at most every 2 s of wall time.
+  static auto last = std::chrono::steady_clock::time_point();
+  const auto now = std::chrono::steady_clock::now();
+  if (last != std::chrono::steady_clock::time_point() && now - last < std::chrono::seconds(2)) return;
+  last = now;
+  std::fprintf(stderr, "[%10.3f ms] %s\n", sc_core::sc_time_stamp().to_seconds() * 1e3, what.c_str());
   std::fflush(stderr);
 }
 
@@ -226,6 +236,13 @@ int run_sweep(const std::string& self, const Args& a) {
       args.push_back("--set");
       args.push_back(a.sweeps[i].first + "=" + grid[k][i]);
     }
+    // Each point its own waveform: FILE.vcd -> FILE_p<k>.vcd.
+    for (size_t i = 1; i + 1 < args.size(); ++i)
+      if (args[i] == "--vcd") {
+        std::string base = args[i + 1];
+        if (base.size() > 4 && base.compare(base.size() - 4, 4, ".vcd") == 0) base.resize(base.size() - 4);
+        args[i + 1] = base + "_p" + std::to_string(k) + ".vcd";
+      }
     return args;
   };
   // Runs every point (with `extra` arguments) in child processes, `jobs` at a time; returns
@@ -371,6 +388,7 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
   env.tracing = !a.vcd.empty();
   env.quiet = a.quiet;
   env.progress = !a.quiet && isatty(2);
+  env.progress_lines = !a.quiet && !env.progress;
   std::unique_ptr<Scenario> sc;
   try {
     for (const auto& f : a.configs) cfg.load_file(f);
@@ -498,12 +516,14 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
     nlohmann::json j;
     j["scenario"] = name;
     j["config"] = cfg.to_json();
-    nlohmann::json metrics = nlohmann::json::object(), units = nlohmann::json::object();
+    nlohmann::json metrics = nlohmann::json::object(), units = nlohmann::json::object(),
+                   descriptions = nlohmann::json::object();
     nlohmann::json groups = {{"ports", nlohmann::json::object()},
                              {"streams", nlohmann::json::object()},
                              {"ips", nlohmann::json::object()}};
     for (const auto& e : stats.entries()) {
       double v = e.read();
+      descriptions[e.name] = e.desc;
       if (!is_valid(e.name)) {
         metrics[e.name] = nullptr;  // not a result
         units[e.name] = e.unit;
@@ -516,6 +536,7 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
     }
     j["metrics"] = metrics;
     j["units"] = units;
+    j["descriptions"] = descriptions;
     for (auto& g : groups.items()) j[g.key()] = g.value();
     j["sim"] = {{"wall_s", wall},
                 {"sim_time_s", sim_s},

@@ -35,6 +35,7 @@ struct ScenarioEnv {
   bool tracing = false;  // --vcd given: shells synchronise every cycle and drive signals
   bool quiet = false;
   bool progress = false;  // stderr is a terminal and not --quiet
+  bool progress_lines = false;  // not --quiet, stderr a file or pipe: occasional progress lines
   double ref_clock_mhz = 0;  // clock whose cycles `sim_cycles_per_wall_s` counts
   // When set, `sim_cycles_per_wall_s` counts these cycles (e.g. the cycles a clock domain
   // stepped) instead of simulated time x ref_clock_mhz, so that time spent only by other parts
