@@ -1,5 +1,7 @@
 #include "axi_slave_port.h"
 
+#include "platform/sim/timeline.h"
+
 #include <algorithm>
 #include <cstdio>
 
@@ -129,6 +131,20 @@ sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, sc_time ddr_delay
   }
   auto it = issued_at_.find(&p);
   if (it != issued_at_.end()) {
+    if (Timeline* tl = Timeline::active()) {
+      if (tl_track_ == -2) {
+        tl_track_ = tl->track("PS slave ports", std::string(name()) + " reads");
+        tl_track_w_ = tl->track("PS slave ports", std::string(name()) + " writes");
+      }
+      char b[160];
+      std::snprintf(b, sizeof b,
+                    "{\"addr\":\"0x%08llx\",\"bytes\":%u,\"beats\":%u,\"id\":%u,\"master\":%d,\"wait_ns\":%.3f}",
+                    static_cast<unsigned long long>(p.get_address()), p.get_data_length(), a.beats, a.id,
+                    a.master, a.wait_time.to_seconds() * 1e9);
+      const double t0 = it->second.to_seconds() * 1e6;
+      tl->async_slice(p.is_write() ? tl_track_w_ : tl_track_, p.is_write() ? "write burst" : "read burst", t0,
+                      done_at.to_seconds() * 1e6 - t0, b);
+    }
     st_.latency_cycles_sum += static_cast<uint64_t>((done_at - it->second) / period_);
     issued_at_.erase(it);
   }

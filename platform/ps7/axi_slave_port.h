@@ -98,6 +98,7 @@ class AxiSlavePort final : public sc_core::sc_module {
   std::vector<Release> releases_;  // min-heap by time
   sc_core::sc_event release_ev_;
   Stats st_;
+  int tl_track_ = -2, tl_track_w_ = -2;  // timeline tracks of reads / writes (-2: not asked yet)
 };
 
 }  // namespace zvp

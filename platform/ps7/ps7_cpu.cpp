@@ -1,5 +1,7 @@
 #include "ps7_cpu.h"
 
+#include "platform/sim/timeline.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -128,7 +130,9 @@ void Hal::wait_irq(unsigned f2p) {
   // Waiting for the line: no MMIO can come before the line rises plus the entry latency.
   cpu_.main_ = Ps7Cpu::Activity::IrqWait;
   cpu_.wait_what_ = "interrupt IRQ_F2P[" + std::to_string(f2p) + "]";
+  const sc_time w0 = sc_core::sc_time_stamp();
   while (!cpu_.irq_f2p[f2p].read()) sc_core::wait(cpu_.irq_ev_);
+  cpu_.tl_slice("firmware", "wait " + cpu_.wait_what_, w0);
   cpu_.wait_what_.clear();
   cpu_.main_ = Ps7Cpu::Activity::Running;
   wait_cycles(cpu_.p_.irq_latency_cycles);
@@ -148,7 +152,9 @@ unsigned Hal::wait_irq_any(uint16_t mask) {
   cpu_.main_ = Ps7Cpu::Activity::IrqWait;
   cpu_.wait_what_ = "interrupt " + lines;
   int f;
+  const sc_time w0 = sc_core::sc_time_stamp();
   while ((f = high()) < 0) sc_core::wait(cpu_.irq_ev_);
+  cpu_.tl_slice("firmware", "wait " + cpu_.wait_what_, w0);
   cpu_.wait_what_.clear();
   cpu_.main_ = Ps7Cpu::Activity::Running;
   wait_cycles(cpu_.p_.irq_latency_cycles);
@@ -207,6 +213,24 @@ void Hal::compute(const InstrMix& m) {
   const sc_time spent = sc_core::sc_time_stamp() - t0;
   if (t_compute > spent) sc_core::wait(t_compute - spent);
   cpu_.main_ = Ps7Cpu::Activity::Running;
+  if (Timeline::active()) {
+    char b[96];
+    std::snprintf(b, sizeof b, "{\"cycles\":%.0f,\"instructions\":%llu}", cycles,
+                  static_cast<unsigned long long>(m.instructions()));
+    cpu_.tl_slice("firmware", cpu_.phase_.empty() ? "compute" : "compute: " + cpu_.phase_, t0, b);
+  }
+}
+
+void Hal::phase_begin(const std::string& name) {
+  phase_end();
+  cpu_.phase_ = name;
+  cpu_.phase_t0_ = sc_core::sc_time_stamp();
+}
+
+void Hal::phase_end() {
+  if (cpu_.phase_.empty()) return;
+  cpu_.tl_slice("firmware phases", cpu_.phase_, cpu_.phase_t0_);
+  cpu_.phase_.clear();
 }
 
 uint64_t Hal::time_ticks() const {
@@ -279,8 +303,10 @@ void Ps7Cpu::irq_dispatch() {
       Hal* saved = g_current;
       g_current = &hal_;
       in_handler_ = true;
+      const sc_time h0 = sc_core::sc_time_stamp();
       h.fn(h.ref);
       in_handler_ = false;
+      tl_slice("interrupt handlers", "IRQ_F2P[" + std::to_string(f) + "] handler", h0);
       g_current = saved;
       ++st.irqs_handled;
       h.served_high = irq_f2p[f].read();
@@ -301,11 +327,20 @@ void Ps7Cpu::run() {
   started_ = true;
   main_ = Activity::Running;
   fw_(hal_);
+  hal_.phase_end();
   returned_ = true;
   main_ = Activity::Off;
   g_current = nullptr;
   if (on_exit_) on_exit_();
   else sc_core::sc_stop();
+}
+
+void Ps7Cpu::tl_slice(const std::string& track, const std::string& what, const sc_time& t0,
+                      const std::string& args) {
+  Timeline* tl = Timeline::active();
+  if (!tl) return;
+  const double a = t0.to_seconds() * 1e6, b = sc_core::sc_time_stamp().to_seconds() * 1e6;
+  tl->slice(tl->track("CPU", track), what, a, b - a, args);
 }
 
 void Ps7Cpu::mmio(uint64_t addr, void* data, unsigned len, bool write) {
@@ -318,9 +353,18 @@ void Ps7Cpu::mmio(uint64_t addr, void* data, unsigned len, bool write) {
   p.set_byte_enable_ptr(nullptr);
   p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
   sc_time d = SC_ZERO_TIME;
+  const sc_time t0 = sc_core::sc_time_stamp();
   m_axi_gp0->b_transport(p, d);
   if (d > SC_ZERO_TIME) sc_core::wait(d);
   ++(write ? st.mmio_writes : st.mmio_reads);
+  if (Timeline::active()) {
+    char b[64];
+    uint32_t v = 0;
+    std::memcpy(&v, data, std::min<unsigned>(len, 4));
+    std::snprintf(b, sizeof b, "{\"addr\":\"0x%08llx\",\"data\":\"0x%08x\"}",
+                  static_cast<unsigned long long>(addr), v);
+    tl_slice("MMIO (M_AXI_GP0)", write ? "write" : "read", t0, b);
+  }
   if (!in_handler_) {
     if (write) {
       polled_.clear();

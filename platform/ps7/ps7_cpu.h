@@ -73,6 +73,10 @@ class Hal {
   void gic_enable(unsigned id, bool on);
   // WFI: returns after the next interrupt handler has run.
   void wfi();
+  // Names the firmware's phase from now on (rectification, CONV layer ...) until the next
+  // phase_begin() or phase_end(): a slice on the timeline's "firmware phases" track.
+  void phase_begin(const std::string& name);
+  void phase_end();
 
   // Direct DRAM access for loading inputs before the measured part (a "JTAG download").
   void load_ddr(uint64_t addr, const void* src, uint64_t len);
@@ -127,6 +131,11 @@ class Ps7Cpu final : public sc_core::sc_module {
   friend class Hal;
   void run();
   void mmio(uint64_t addr, void* data, unsigned len, bool write);
+  // A slice from t0 to now on the timeline's CPU track `track` (when a timeline records).
+  void tl_slice(const std::string& track, const std::string& what, const sc_core::sc_time& t0,
+                const std::string& args = "");
+  std::string phase_;
+  sc_core::sc_time phase_t0_;
   void dram_traffic(uint64_t rd, uint64_t wr);  // returns when the lines are transferred
   tlm::tlm_sync_enum ddr_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
   void irq_monitor();

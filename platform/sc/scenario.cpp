@@ -16,6 +16,7 @@
 #include "platform/ps7/ps7_cpu.h"
 #include "platform/sc/reports.h"
 #include "platform/sim/output_file.h"
+#include "platform/sim/timeline.h"
 
 namespace zvp {
 
@@ -57,7 +58,9 @@ struct Args {
   std::vector<std::string> configs, sets;
   std::vector<std::pair<std::string, std::vector<std::string>>> sweeps;
   bool dump = false, quiet = false, help = false;
-  std::string json, vcd, csv;
+  std::string json, vcd, csv, timeline;
+  double window_t0_ms = 0, window_t1_ms = 0;  // --trace-window (t1 = 0: no end)
+  std::vector<std::string> trace_filter;
   int jobs = 0;
   std::vector<std::string> passthrough;  // what a sweep child gets
 };
@@ -70,6 +73,7 @@ void usage(const std::string& name) {
   std::cout << "usage: " << name
             << " [--config FILE]... [--set section.key=value]... [--dump-config]\n"
                "       [--json FILE] [--vcd FILE] [--quiet]\n"
+               "       [--timeline FILE] [--trace-window T0:T1] [--trace-filter WORD,...]\n"
                "       [--sweep key=v1,v2,...]... [--csv FILE] [--jobs N]\n";
 }
 
@@ -86,7 +90,8 @@ Args parse(int argc, char** argv) {
     std::string opt = s.substr(0, eq);
     bool inline_val = s.rfind("--", 0) == 0 && eq != std::string::npos &&
                       (opt == "--config" || opt == "--json" || opt == "--vcd" || opt == "--csv" ||
-                       opt == "--jobs");
+                       opt == "--jobs" || opt == "--timeline" || opt == "--trace-window" ||
+                       opt == "--trace-filter");
     const std::string inline_value = inline_val ? s.substr(eq + 1) : std::string();
     auto value = [&]() {
       const std::string v = inline_val ? inline_value : need(i, opt);
@@ -107,6 +112,29 @@ Args parse(int argc, char** argv) {
     } else if (s == "--vcd") {
       a.vcd = value();
       a.passthrough.insert(a.passthrough.end(), {"--vcd", a.vcd});
+    } else if (s == "--timeline") {
+      a.timeline = value();
+      a.passthrough.insert(a.passthrough.end(), {"--timeline", a.timeline});
+    } else if (s == "--trace-window") {
+      const std::string v = value();
+      a.passthrough.insert(a.passthrough.end(), {"--trace-window", v});
+      const auto c = v.find(':');
+      auto num = [&](const std::string& t, double& out) {
+        char* end = nullptr;
+        out = std::strtod(t.c_str(), &end);
+        return !t.empty() && *end == '\0' && t.find_first_not_of("0123456789.eE+-") == std::string::npos &&
+               std::isfinite(out) && out >= 0;
+      };
+      if (c == std::string::npos || !num(v.substr(0, c), a.window_t0_ms) ||
+          (c + 1 < v.size() && !num(v.substr(c + 1), a.window_t1_ms)) ||
+          (a.window_t1_ms > 0 && a.window_t1_ms <= a.window_t0_ms))
+        throw BadInput("--trace-window '" + v + "': accepted T0:T1 in ms of simulated time, T0 < T1 (T1 empty: to the end)");
+    } else if (s == "--trace-filter") {
+      const std::string v = value();
+      a.passthrough.insert(a.passthrough.end(), {"--trace-filter", v});
+      std::stringstream ss(v);
+      for (std::string w; std::getline(ss, w, ',');)
+        if (!w.empty()) a.trace_filter.push_back(w);
     } else if (s == "--quiet") {
       a.quiet = true;
     } else if (s == "--csv") {
@@ -236,12 +264,14 @@ int run_sweep(const std::string& self, const Args& a) {
       args.push_back("--set");
       args.push_back(a.sweeps[i].first + "=" + grid[k][i]);
     }
-    // Each point its own waveform: FILE.vcd -> FILE_p<k>.vcd.
+    // Each point its own waveform and timeline: FILE.vcd -> FILE_p<k>.vcd.
     for (size_t i = 1; i + 1 < args.size(); ++i)
-      if (args[i] == "--vcd") {
+      if (args[i] == "--vcd" || args[i] == "--timeline") {
+        const std::string ext = args[i] == "--vcd" ? ".vcd" : ".json";
         std::string base = args[i + 1];
-        if (base.size() > 4 && base.compare(base.size() - 4, 4, ".vcd") == 0) base.resize(base.size() - 4);
-        args[i + 1] = base + "_p" + std::to_string(k) + ".vcd";
+        if (base.size() > ext.size() && base.compare(base.size() - ext.size(), ext.size(), ext) == 0)
+          base.resize(base.size() - ext.size());
+        args[i + 1] = base + "_p" + std::to_string(k) + ext;
       }
     return args;
   };
@@ -424,6 +454,23 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
       return kExitBadInput;
     }
   }
+  if (!a.timeline.empty()) {
+    const std::string why = output_path_problem(a.timeline);
+    if (!why.empty()) {
+      std::cerr << name << ": --timeline '" << a.timeline << "': " << why << "\n";
+      return kExitBadInput;
+    }
+    Timeline::start(a.timeline, a.window_t0_ms * 1e3, a.window_t1_ms * 1e3, a.trace_filter);
+  } else if (a.window_t0_ms > 0 || a.window_t1_ms > 0 || !a.trace_filter.empty()) {
+    std::cerr << name << ": --trace-window / --trace-filter: only with --timeline FILE\n";
+    return kExitBadInput;
+  }
+  // The timeline is written whole also when the run fails (it shows how it got there).
+  auto finish_timeline = [&]() {
+    const std::string why = Timeline::finish();
+    if (!why.empty()) std::cerr << name << ": cannot write --timeline '" << a.timeline << "': " << why << "\n";
+    return why.empty();
+  };
   sc_core::sc_trace_file* tf = nullptr;
   if (!a.vcd.empty()) {
     std::string base = a.vcd;
@@ -472,12 +519,15 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
     if (msg.rfind(wrap, 0) == 0) msg = msg.substr(wrap.size());
     if (env.progress) std::fprintf(stderr, "\n");
     std::cerr << name << ": simulation failed: " << msg << "\n";
+    finish_timeline();
     return 1;
   } catch (const std::exception& e) {
     if (env.progress) std::fprintf(stderr, "\n");
     std::cerr << name << ": simulation failed: " << e.what() << "\n";
+    finish_timeline();
     return 1;
   }
+  if (!finish_timeline()) return 1;
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (env.progress) std::fprintf(stderr, "\n");
   if (tf) sc_core::sc_close_vcd_trace_file(tf);

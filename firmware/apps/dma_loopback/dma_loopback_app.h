@@ -55,6 +55,7 @@ inline void dma_loopback_app(Hal& hal, const XParams& xp, const LoopbackParams& 
   uint64_t length_errors = 0;
   for (unsigned t = 0; t < p.transfers; ++t) {
     progress("transfer " + std::to_string(t + 1) + "/" + std::to_string(p.transfers));
+    hal.phase_begin("transfer " + std::to_string(t + 1));
     Xil_DCacheFlushRange(static_cast<INTPTR>(p.src), p.bytes);
     XTime t0, t1;
     XTime_GetTime(&t0);
@@ -80,6 +81,7 @@ inline void dma_loopback_app(Hal& hal, const XParams& xp, const LoopbackParams& 
     r.latency_us.push_back(double(t1 - t0) / counts_per_second() * 1e6);
     if (dma.received_length() != p.bytes) ++length_errors;
   }
+  hal.phase_end();
   std::vector<uint8_t> dst(p.bytes);
   hal.read_ddr(p.dst, dst.data(), p.bytes);
   for (uint32_t i = 0; i < p.bytes; ++i) r.mismatches += dst[i] != src[i];
