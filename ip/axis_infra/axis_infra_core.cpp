@@ -176,10 +176,9 @@ void AxisWidthConverter::tick(uint64_t) {
     }
     return;
   }
-  // Down.
+  // Down: TREADY is high while no input beat is held (an empty input counts a starve cycle).
   if (!have_) {
-    if (!in_->can_pop()) return;
-    in_->try_pop(acc_);
+    if (!in_->try_pop(acc_)) return;
     ++in_beats;
     have_ = true;
     n_ = 0;

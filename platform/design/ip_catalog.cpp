@@ -19,6 +19,15 @@ std::unique_ptr<IpBlock> make_axi_timer_block();
 #ifdef ZVP_HAS_IP_axi_vdma
 std::unique_ptr<IpBlock> make_axi_vdma_block();
 #endif
+#ifdef ZVP_HAS_IP_axis_infra
+std::unique_ptr<IpBlock> make_axis_dwidth_converter_block();
+#endif
+#ifdef ZVP_HAS_IP_cca_2dtable
+std::unique_ptr<IpBlock> make_cca_2dtable_block();
+#endif
+#ifdef ZVP_HAS_IP_cca_onescan
+std::unique_ptr<IpBlock> make_cca_onescan_block();
+#endif
 
 namespace {
 using Entry = std::pair<const char*, IpFactory>;
@@ -33,6 +42,15 @@ const std::vector<Entry>& catalog() {
 #endif
 #ifdef ZVP_HAS_IP_axi_vdma
       {"axi_vdma", make_axi_vdma_block},
+#endif
+#ifdef ZVP_HAS_IP_axis_infra
+      {"axis_dwidth_converter", make_axis_dwidth_converter_block},
+#endif
+#ifdef ZVP_HAS_IP_cca_2dtable
+      {"cca_2dtable", make_cca_2dtable_block},
+#endif
+#ifdef ZVP_HAS_IP_cca_onescan
+      {"cca_onescan", make_cca_onescan_block},
 #endif
   };
   return c;
