@@ -103,3 +103,50 @@ TEST(WhatIfCca1s, TheAcceleratorOnItsOwnClockRunsAtTheSlowerOfTheTwoClocks) {
   EXPECT_NEAR(m(slow, "fps"), expect, 0.01 * expect);
   EXPECT_LT(m(slow, "fps"), 0.51 * m(base, "fps"));
 }
+
+// The 2D-table CCA on its own clock, the DMAs at C2's 225 MHz, four clock converters. The
+// labeling pass is bound by min(f_cca, f_dma) pixels per second: at 300 MHz the fps stays C2's
+// (within 0.2 %) and Last-to-Completion takes the same (update + LUT) cycles at 300 MHz; at
+// 150 MHz the period is n x m / 150 MHz plus the same PS time o = T_c2 - n x m / 225 MHz.
+TEST(WhatIfCca2d, TheAcceleratorOnItsOwnClockRunsAtTheSlowerOfTheTwoClocks) {
+  NEED("cca2d");
+  auto base = sc.run_json("cca2d", "--config " + kCfg + "cca2d_z7045_225_nl64.ini", "c2c");
+  auto fast = sc.run_json("cca2d", "--config " + kCfg + "whatif/cca2d_cca_clock.ini", "2d_clk300");
+  auto slow = sc.run_json("cca2d", "--config " + kCfg + "whatif/cca2d_cca_clock.ini --set bd.clock.cca_clk.mhz=150",
+                          "2d_clk150");
+  for (auto* j : {&fast, &slow}) {
+    EXPECT_EQ(m(*j, "verify_errors"), 0);
+    EXPECT_EQ(m(*j, "box_errors"), 0);
+  }
+  EXPECT_NEAR(m(fast, "fps"), m(base, "fps"), 0.002 * m(base, "fps"));
+  EXPECT_NEAR(m(fast, "t_lut_write_us"), (m(fast, "update_cycles") + m(fast, "lut_cycles")) / 300.0, 1e-6);
+  EXPECT_LT(m(fast, "t_lut_write_us"), m(base, "t_lut_write_us"));
+  const double o = m(base, "frame_period_us") * 1e-6 - kPixels / 225e6;
+  ASSERT_GT(o, 0);
+  const double expect = 1 / (kPixels / 150e6 + o);
+  EXPECT_NEAR(m(slow, "fps"), expect, 0.01 * expect);
+}
+
+// The firmware finds the hardware through the design's parameter table: the CCA at another
+// base address and interrupt line, or the DMA renamed (app.dma names it), runs the same cycles.
+TEST(WhatIfCca1s, TheFirmwareFollowsTheDesignsAddressesLinesAndNames) {
+  NEED("cca1s");
+  const std::string small = "--config " + kCfg + "cca1s_z7020_100_nl256.ini --set cca1s.width=64 "
+                            "--set cca1s.height=48 --set app.input=random --set app.frames=2 ";
+  auto a = sc.run_json("cca1s", small, "fw_base");
+  auto b = sc.run_json("cca1s", small + "--set bd.cca.base=0x43C40000 --set bd.cca.interrupt=9 "
+                       "--set bd.dma.base=0x40000000 --set bd.dma.s2mm_introut=15", "fw_moved");
+  auto c = sc.run_json("cca1s", small + "--set 'bd.instances=dma_0 cca dwc' --set app.dma=dma_0 "
+                       "--set bd.dma_0.type=axi_dma --set bd.dma_0.params=dma --set bd.dma_0.base=0x40400000 "
+                       "--set bd.dma_0.m_axi=hp0 --set bd.dma_0.m_axis_mm2s=dma_mm2s "
+                       "--set bd.dma_0.s_axis_s2mm=dwc_m_axis", "fw_renamed");
+  for (const char* k : {"frame_period_us", "ips.cca.busy_cycles", "t_irq_us", "components", "sim.sim_time_s"}) {
+    EXPECT_EQ(m(a, k), m(b, k)) << k;
+    EXPECT_EQ(m(a, k), m(c, k)) << k;
+  }
+  EXPECT_EQ(m(c, "ips.dma_0.mm2s.bytes"), 2 * 64 * 48);
+  const auto r = sc.run("cca1s", small + "--set app.cca=dwc");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("app.cca"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cca_onescan"), std::string::npos) << r.out;
+}
