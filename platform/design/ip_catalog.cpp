@@ -19,6 +19,15 @@ std::unique_ptr<IpBlock> make_axi_timer_block();
 #ifdef ZVP_HAS_IP_axi_vdma
 std::unique_ptr<IpBlock> make_axi_vdma_block();
 #endif
+#ifdef ZVP_HAS_IP_stereo
+std::unique_ptr<IpBlock> make_stereo_block();
+#endif
+#ifdef ZVP_HAS_IP_stereo_rect
+std::unique_ptr<IpBlock> make_stereo_rect_block();
+#endif
+#ifdef ZVP_HAS_IP_stereo_refine
+std::unique_ptr<IpBlock> make_stereo_refine_block();
+#endif
 
 namespace {
 using Entry = std::pair<const char*, IpFactory>;
@@ -33,6 +42,15 @@ const std::vector<Entry>& catalog() {
 #endif
 #ifdef ZVP_HAS_IP_axi_vdma
       {"axi_vdma", make_axi_vdma_block},
+#endif
+#ifdef ZVP_HAS_IP_stereo
+      {"stereo", make_stereo_block},
+#endif
+#ifdef ZVP_HAS_IP_stereo_rect
+      {"stereo_rect", make_stereo_rect_block},
+#endif
+#ifdef ZVP_HAS_IP_stereo_refine
+      {"stereo_refine", make_stereo_refine_block},
 #endif
   };
   return c;
