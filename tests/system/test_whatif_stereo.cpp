@@ -112,4 +112,25 @@ TEST(WhatIfStereo, OutputDmaOnHp0SharesTheInputsDdrPort) {
   }
 }
 
+// The firmware finds its hardware only through the design's parameter table: other base
+// addresses, another IRQ_F2P line for the result DMA and a renamed timer give the same run,
+// cycle for cycle.
+TEST(WhatIfStereo, FirmwareFollowsMovedAddressesLinesAndNames) {
+  const std::string hw = kSmall + " --set stereo.variant=hw";
+  const auto base = kRun.run_json(hw, "moved_base");
+  const auto w = kRun.run_json(hw + " --set bd.dma_out.s2mm_introut=7 --set bd.refine.base=0x44A00000"
+                                    " --set bd.dma_left.base=0x40500000 --set stereo.timer=tmr"
+                                    " --set 'bd.instances=rect_left rect_right refine stereo dma_left dma_right dma_out tmr'"
+                                    " --set bd.tmr.type=axi_timer --set bd.tmr.base=0x42810000 --set bd.tmr.params=timer",
+                               "moved");
+  EXPECT_EQ(m(w, "verify_errors"), 0);
+  for (const char* k : {"fps", "t_disp_ms", "latency_first_ms", "ips.stereo.busy_cycles", "ips.dma_out.s2mm.bytes"})
+    EXPECT_EQ(m(w, k), m(base, k)) << k;
+  EXPECT_EQ(m(w, "ips.tmr.timer0.count_cycles"), m(base, "ips.timer0.timer0.count_cycles"));
+  // A port the device does not have is bad input naming the key.
+  const auto bad = kRun.run(hw + " --set bd.dma_out.m_axi=hp7");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("bd.dma_out.m_axi"), std::string::npos) << bad.out;
+}
+
 }  // namespace
