@@ -17,6 +17,8 @@ AxiDmaConfig read_axi_dma_config(Config& c, const std::string& s, const AxiDmaCo
   x.max_outstanding = u("max_outstanding", x.max_outstanding, 1, 64, "bursts in flight per channel");
   x.fifo_bytes = u("fifo_bytes", x.fifo_bytes, 64, 1 << 20, "data FIFO per channel in bytes");
   x.dre = c.get_bool(s + ".dre", x.dre, "Data Realignment Engine (byte-aligned addresses)");
+  x.include_mm2s = c.get_bool(s + ".include_mm2s", x.include_mm2s, "MM2S channel present (c_include_mm2s)");
+  x.include_s2mm = c.get_bool(s + ".include_s2mm", x.include_s2mm, "S2MM channel present (c_include_s2mm)");
   return validated(x, s);
 }
 

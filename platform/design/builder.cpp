@@ -151,7 +151,8 @@ void System::read_design(Config& c, const SystemArgs& args) {
       if (!c.has(pk)) continue;
       if (!given_port.empty() && pf != given_f && !c.has(key))
         c.fail(pk, "the masters on " + port_title(p) + " and on " + given_port.substr(0, given_port.find('.')) +
-                       " share clock '" + ck + "' but the two ports are given different clocks: set " + key);
+                       " share clock '" + ck + "' but the two ports are given different clocks (" + given_port +
+                       " = " + std::to_string(given_f) + "): set " + key);
       if (given_port.empty()) given_port = pk, given_f = pf;
     }
     double f = 0;
@@ -206,10 +207,14 @@ void System::read_design(Config& c, const SystemArgs& args) {
       I.range = static_cast<uint64_t>(c.get_addr(s + ".range", static_cast<int64_t>(I.ifs.slave_range),
                                                  0x1000, 0x40000000, "address window size"));
       if (I.range & (I.range - 1)) c.fail(s + ".range", "must be a power of two");
-      I.base = static_cast<uint64_t>(c.get_addr(bk, 0, 0x40000000, 0x7FFFFFFF,
-                                                "AXI4-Lite base address (M_AXI_GP0 window)"));
+      // The PS master port's window: M_AXI_GP0 on the Zynq-7000, M_AXI_HPM0_FPD on the ZynqMP.
+      const bool mp = zp_.family == "zynqmp";
+      const uint64_t lo = mp ? 0xA0000000ull : 0x40000000ull, hi = mp ? 0xAFFFFFFFull : 0x7FFFFFFFull;
+      const std::string win = mp ? "M_AXI_HPM0_FPD window" : "M_AXI_GP0 window";
+      I.base = static_cast<uint64_t>(c.get_addr(bk, 0, static_cast<int64_t>(lo), static_cast<int64_t>(hi),
+                                                "AXI4-Lite base address (" + win + ")"));
       if (I.base % I.range) c.fail(bk, "must be a multiple of its window size " + hex(I.range));
-      if (I.base + I.range > 0x80000000ull) c.fail(bk, "window ends past the GP0 window (0x7FFFFFFF)");
+      if (I.base + I.range > hi + 1) c.fail(bk, "window ends past the " + win + " (" + hex(hi) + ")");
     }
     for (const auto& q : I.ifs.irqs) {
       const int line = static_cast<int>(

@@ -19,6 +19,14 @@ std::unique_ptr<IpBlock> make_axi_timer_block();
 #ifdef ZVP_HAS_IP_axi_vdma
 std::unique_ptr<IpBlock> make_axi_vdma_block();
 #endif
+#ifdef ZVP_HAS_IP_cnn_reconf
+std::unique_ptr<IpBlock> make_cnn_reconf_block();
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+std::unique_ptr<IpBlock> make_axis_combiner_block();
+std::unique_ptr<IpBlock> make_axis_splitter_block();
+std::unique_ptr<IpBlock> make_cnn_simd_block();
+#endif
 
 namespace {
 using Entry = std::pair<const char*, IpFactory>;
@@ -33,6 +41,16 @@ const std::vector<Entry>& catalog() {
 #endif
 #ifdef ZVP_HAS_IP_axi_vdma
       {"axi_vdma", make_axi_vdma_block},
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+      {"axis_combiner", make_axis_combiner_block},
+      {"axis_splitter", make_axis_splitter_block},
+#endif
+#ifdef ZVP_HAS_IP_cnn_reconf
+      {"cnn_reconf", make_cnn_reconf_block},
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+      {"cnn_simd", make_cnn_simd_block},
 #endif
   };
   return c;

@@ -235,7 +235,7 @@ TEST(CnnVgg16System, BadConfigExits2BeforeSimulating) {
   r = run("--set net.network=custom --set net.layers=16x16x16-8p --set net.fc=100-10");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("net.fc"), std::string::npos) << r.out;
-  r = run("--set pl.clock_mhz=200");  // the HP ports stay at 150 MHz
+  r = run("--set pl.clock_mhz=200 --set hp0.clock_mhz=150");  // one PL clock, two values
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("hp0.clock_mhz"), std::string::npos) << r.out;
   r = run("--set net.input_file=/nonexistent/x.raw");

@@ -1,6 +1,8 @@
 // Firmware of the SIMD CNN system (thesis section 5.3.1, Figure 5.12): the layer scheduler
-// that configures, over M_AXI_GP0, the four AXI DMAs (ifmaps/ofmaps on HP0-HP3), the kernel
-// DMA (Store Kernels, on the ACP) and the accelerator, layer after layer.
+// that configures, over M_AXI_GP0, the four AXI DMAs (ifmaps/ofmaps), the kernel DMA (Store
+// Kernels) and the accelerator, layer after layer, then the FC layers and softmax on the PS
+// (section 5.2.4). Hardware only through the HAL, the drivers and the design's parameter table
+// (the instances of Instances: XPAR_<INSTANCE>_BASEADDR, XPAR_FABRIC_<INSTANCE>_*_INTR).
 //
 // Memory layout of a feature-map buffer (Figure 5.3 packing): pair j = maps (2j, 2j+1) is
 // H*W/2 32-bit words at BAddr_j = region[j % 4] + (j / 4) * H*W/2*4. DMA p therefore reads
@@ -13,7 +15,10 @@
 // transfers (one 32-bit stream each after AXIS-Broadcaster1) store ofmap pairs
 // ng*T_N/2 + q. The next group is programmed when the interrupts of the previous one came.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,9 +26,13 @@
 #include "firmware/cnn/cnn_net.h"
 #include "firmware/drivers/axi_dma_driver.h"
 #include "firmware/hal/xil_io.h"
+#include "firmware/kernels/fc_layers.h"
 #include "ip/cnn_simd/cnn_layout.h"
+#include "ip/cnn_simd/cnn_ref.h"
 #include "ip/cnn_simd/cnn_simd_regs.h"
+#include "platform/design/xparameters.h"
 #include "platform/ps7/ps7_cpu.h"
+#include "platform/sim/output_file.h"
 
 namespace zvp {
 namespace fw {
@@ -31,15 +40,36 @@ namespace cnn {
 
 constexpr unsigned kDmas = 4;
 
+// The design's instances the firmware drives (config keys of the system, the design's names
+// by default).
+struct Instances {
+  std::string dma[kDmas] = {"dma0", "dma1", "dma2", "dma3"};
+  std::string kernel_dma = "kernel_dma", cnn = "cnn";
+};
+
+// Base addresses and IRQ_F2P lines, from the design's parameter table.
 struct SystemMap {
-  UINTPTR dma_base[kDmas] = {0x40400000, 0x40410000, 0x40420000, 0x40430000};
-  UINTPTR kdma_base = 0x40440000;
-  UINTPTR cnn_base = 0x43C00000;
-  unsigned irq_mm2s[kDmas] = {0, 1, 2, 3};  // IRQ_F2P lines
-  unsigned irq_s2mm[kDmas] = {4, 5, 6, 7};
-  unsigned irq_kdma = 8, irq_cnn = 9;
+  UINTPTR dma_base[kDmas] = {};
+  UINTPTR kdma_base = 0, cnn_base = 0;
+  unsigned irq_mm2s[kDmas] = {}, irq_s2mm[kDmas] = {};
+  unsigned irq_kdma = 0, irq_cnn = 0;
   unsigned t_m = 8, t_n = 2;
 };
+
+inline SystemMap system_map(const XParams& xp, const Instances& in, unsigned t_m, unsigned t_n) {
+  SystemMap m;
+  for (unsigned p = 0; p < kDmas; ++p) {
+    m.dma_base[p] = static_cast<UINTPTR>(xp.base(in.dma[p]));
+    m.irq_mm2s[p] = xp.irq_line(in.dma[p], "mm2s_introut");
+    if (p < t_n / 2) m.irq_s2mm[p] = xp.irq_line(in.dma[p], "s2mm_introut");
+  }
+  m.kdma_base = static_cast<UINTPTR>(xp.base(in.kernel_dma));
+  m.irq_kdma = xp.irq_line(in.kernel_dma, "mm2s_introut");
+  m.cnn_base = static_cast<UINTPTR>(xp.base(in.cnn));
+  m.irq_cnn = xp.irq_line(in.cnn, "interrupt");
+  m.t_m = t_m, m.t_n = t_n;
+  return m;
+}
 
 struct FmapBuffer {
   uint64_t region[kDmas] = {};
@@ -204,6 +234,141 @@ class LayerScheduler {
   AxiDmaDriver dma_[kDmas];
   AxiDmaDriver kdma_;
 };
+
+// What the application runs: the CONV layers on the accelerator (weights w, input maps fm in
+// the first buffer), then the FC layers + softmax on the PS with the NEON kernel `fc_kernel`,
+// the other NEON kernel and (fc_plain) the plain code.
+struct AppParams {
+  Instances inst;
+  unsigned t_m = 8, t_n = 2;
+  std::vector<ConvLayer> layers;
+  std::vector<std::vector<int8_t>> w;
+  std::vector<uint8_t> fm;
+  FmapBuffer buf[2];
+  uint64_t kern_base = 0;
+  bool verify = true;           // compare every layer's DDR output with cnn_ref
+  bool ps_pool = false;         // 2x2 max pooling of the last ofmaps on the PS
+  std::string output_file;      // the last accelerator ofmaps, raw uint8 [N][H][W]
+  std::vector<FcLayerShape> fc;
+  uint64_t seed = 1;            // of the FC weights
+  FcKernel fc_kernel = FcKernel::kFigure511;
+  bool fc_plain = true;
+  unsigned softmax_nf = 4;
+};
+
+struct LayerResult {
+  ConvLayer l;
+  LayerRun run;
+  uint64_t ddr_bytes = 0;
+};
+
+struct AppResult {
+  std::vector<LayerResult> layers;
+  uint64_t verify_errors = 0, fc_mismatch = 0;
+  double t_fc_neon_s = 0, t_fc_other_s = 0, t_fc_plain_s = 0;
+};
+
+// ddr_bytes: the DDR controller's byte count (instrumentation of the measurement, not firmware).
+inline void cnn_vgg16_app(Hal& hal, const XParams& xp, const AppParams& a, AppResult& res,
+                          const std::function<void(const std::string&)>& progress,
+                          const std::function<uint64_t()>& ddr_bytes) {
+  // Inputs and weights are downloaded before the measured part.
+  const ConvLayer& l0 = a.layers.front();
+  store_fmaps(hal, a.buf[0], a.fm, l0.m, l0.h, l0.w);
+  std::vector<uint64_t> kaddr, kbytes;
+  uint64_t ka = a.kern_base;
+  for (unsigned i = 0; i < a.layers.size(); ++i) {
+    kaddr.push_back(ka);
+    kbytes.push_back(store_kernels(hal, ka, a.layers[i], a.w[i], a.t_m, a.t_n));
+    ka += (kbytes.back() + 4095) & ~4095ull;
+  }
+
+  LayerScheduler sched(hal, system_map(xp, a.inst, a.t_m, a.t_n));
+  sched.init();
+  std::vector<uint8_t> cur = a.fm;
+  for (unsigned i = 0; i < a.layers.size(); ++i) {
+    const ConvLayer& l = a.layers[i];
+    progress("layer " + l.name + " (" + std::to_string(i + 1) + "/" + std::to_string(a.layers.size()) + ")");
+    const uint64_t b0 = ddr_bytes();
+    LayerResult r;
+    r.l = l;
+    r.run = sched.run_layer(l, a.buf[i & 1], a.buf[(i + 1) & 1], kaddr[i], kbytes[i]);
+    r.ddr_bytes = ddr_bytes() - b0;
+    res.layers.push_back(r);
+    if (a.verify || i + 1 == a.layers.size()) {
+      std::vector<uint8_t> got = fetch_fmaps(hal, a.buf[(i + 1) & 1], l.n, l.ho(), l.wo());
+      if (a.verify) {
+        const std::vector<uint8_t> ref = cnn_ref::conv_layer(cur, a.w[i], l.m, l.n, l.h, l.w, l.k, l.shift,
+                                                             l.pool ? cnn_ref::Pool::kMax : cnn_ref::Pool::kNone);
+        for (size_t k = 0; k < ref.size(); ++k) res.verify_errors += ref[k] != got[k];
+      }
+      cur = std::move(got);
+    }
+  }
+  if (!a.output_file.empty()) {  // the accelerator's last ofmaps (before PS pooling)
+    const std::string why =
+        write_file_atomic(a.output_file, std::string(reinterpret_cast<const char*>(cur.data()), cur.size()));
+    if (!why.empty()) throw std::runtime_error("net.output_file '" + a.output_file + "': cannot be written: " + why);
+  }
+  if (a.fc.empty()) return;
+  // FC layers + softmax on the PS (section 5.2.4): the flattened last ofmaps, read as int8 by
+  // vmull_s8 as in Figure 5.11.
+  std::vector<std::vector<int8_t>> fw(a.fc.size());
+  for (size_t i = 0; i < a.fc.size(); ++i) {
+    fw[i].resize(size_t{a.fc[i].inputs} * a.fc[i].outputs);
+    SeededGen g(a.seed * 104729 + 1000 + i);
+    g.weights(fw[i].data(), fw[i].size());
+  }
+  const ConvLayer& ll = a.layers.back();
+  // neon: which NEON kernel, or the plain code.
+  auto run_fc = [&](bool neon, FcKernel kern, std::vector<int8_t>& last, std::vector<float>& prob) {
+    const double t0 = hal.now_s();
+    std::vector<int8_t> x;
+    if (a.ps_pool) {
+      // 2x2 max pooling of the last ofmaps on the PS: per output 4 loads, 3 compares/selects,
+      // address arithmetic, one store; the ofmaps come from DDR once.
+      const std::vector<uint8_t> p = cnn_ref::pool2x2(cur, ll.n, ll.h, ll.w, cnn_ref::Pool::kMax);
+      x.assign(p.begin(), p.end());
+      InstrMix mix;
+      mix.load = 4 * p.size(), mix.alu = 6 * p.size(), mix.store = p.size(), mix.branch = p.size();
+      mix.dram_read_bytes = cur.size();
+      hal.compute(mix);
+    } else {
+      x.assign(cur.begin(), cur.end());
+    }
+    for (size_t i = 0; i < a.fc.size(); ++i) {
+      std::vector<int32_t> acc(a.fc[i].outputs);
+      std::vector<int8_t> y(a.fc[i].outputs);
+      InstrMix mix;
+      if (neon) fc_layer_run(kern, a.fc[i], fw[i].data(), x.data(), acc.data(), y.data(), mix);
+      else fc_layer_plain(a.fc[i], fw[i].data(), x.data(), acc.data(), y.data(), mix);
+      hal.compute(mix);
+      x = std::move(y);
+    }
+    prob.assign(x.size(), 0.f);
+    InstrMix mix;
+    if (neon) softmax_neon(x.data(), static_cast<unsigned>(x.size()), a.softmax_nf, prob.data(), mix);
+    else softmax_plain(x.data(), static_cast<unsigned>(x.size()), a.softmax_nf, prob.data(), mix);
+    hal.compute(mix);
+    last = x;
+    return hal.now_s() - t0;
+  };
+  auto compare = [&](const std::vector<int8_t>& ya, const std::vector<float>& pa, const std::vector<int8_t>& yb,
+                     const std::vector<float>& pb) {
+    for (size_t k = 0; k < ya.size(); ++k) res.fc_mismatch += ya[k] != yb[k];
+    for (size_t k = 0; k < pa.size(); ++k) res.fc_mismatch += std::fabs(pa[k] - pb[k]) > 1e-6f * std::max(1.0f, pb[k]);
+  };
+  std::vector<int8_t> yn, yo, yp;
+  std::vector<float> pn, po, pp;
+  const FcKernel other = a.fc_kernel == FcKernel::kGemv ? FcKernel::kFigure511 : FcKernel::kGemv;
+  res.t_fc_neon_s = run_fc(true, a.fc_kernel, yn, pn);
+  res.t_fc_other_s = run_fc(true, other, yo, po);
+  compare(yo, po, yn, pn);
+  if (a.fc_plain) {
+    res.t_fc_plain_s = run_fc(false, a.fc_kernel, yp, pp);
+    compare(yn, pn, yp, pp);
+  }
+}
 
 }  // namespace cnn
 }  // namespace fw

@@ -1,7 +1,8 @@
 // Firmware of the reconfigurable CNN system (thesis section 5.4.1, Figure 5.16): the layer
 // scheduler on the PS that writes the parameters of each CONV layer into the Config IP over
 // M_AXI_HPM0_FPD and programs DMA0 (ifmaps in on MM2S, ofmaps out on S2MM) and DMA1 (weights,
-// MM2S), layer after layer.
+// MM2S), layer after layer, with the PS work between layers (3x3/3 pooling, re-packing).
+// Hardware only through the HAL, the drivers and the design's parameter table (Instances).
 //
 // DDR layout of a feature-map buffer for a layer of kernel K (T_M = 8, 4 or 2 ifmaps per group):
 // group g = ifmaps g*T_M .. g*T_M+T_M-1 is one frame of H*W positions of T_M bytes (byte m of
@@ -18,6 +19,7 @@
 #pragma once
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -25,23 +27,44 @@
 #include "firmware/drivers/axi_dma_driver.h"
 #include "firmware/hal/xil_io.h"
 #include "ip/cnn_reconf/cnn_reconf_core.h"
+#include "ip/cnn_reconf/cnn_reconf_golden.h"
 #include "ip/cnn_reconf/cnn_reconf_layout.h"
 #include "ip/cnn_reconf/cnn_reconf_regs.h"
+#include "platform/design/xparameters.h"
 #include "platform/ps7/ps7_cpu.h"
 #include "platform/sim/cost_model.h"
+#include "platform/sim/output_file.h"
 
 namespace zvp {
 namespace fw {
 namespace cnn_reconf {
 
-// On Zynq UltraScale+ the PL window of M_AXI_HPM0_FPD starts at 0xA000_0000.
+// The design's instances the firmware drives (config keys of the system, the design's names
+// by default).
+struct Instances {
+  std::string dma0 = "dma0", dma1 = "dma1", cnn = "cnn_reconf";
+};
+
+// Base addresses (in the M_AXI_HPM0_FPD window) and pl_ps_irq lines, from the design's
+// parameter table.
 struct SystemMap {
-  UINTPTR dma0_base = 0xA0000000;
-  UINTPTR dma1_base = 0xA0010000;
-  UINTPTR cnn_base = 0xA0020000;
-  unsigned irq_dma0_mm2s = 0, irq_dma0_s2mm = 1, irq_dma1_mm2s = 2, irq_cnn = 3;  // pl_ps_irq0
+  UINTPTR dma0_base = 0, dma1_base = 0, cnn_base = 0;
+  unsigned irq_dma0_mm2s = 0, irq_dma0_s2mm = 0, irq_dma1_mm2s = 0, irq_cnn = 0;
   unsigned t_n = 8;
 };
+
+inline SystemMap system_map(const XParams& xp, const Instances& in, unsigned t_n) {
+  SystemMap m;
+  m.dma0_base = static_cast<UINTPTR>(xp.base(in.dma0));
+  m.dma1_base = static_cast<UINTPTR>(xp.base(in.dma1));
+  m.cnn_base = static_cast<UINTPTR>(xp.base(in.cnn));
+  m.irq_dma0_mm2s = xp.irq_line(in.dma0, "mm2s_introut");
+  m.irq_dma0_s2mm = xp.irq_line(in.dma0, "s2mm_introut");
+  m.irq_dma1_mm2s = xp.irq_line(in.dma1, "mm2s_introut");
+  m.irq_cnn = xp.irq_line(in.cnn, "interrupt");
+  m.t_n = t_n;
+  return m;
+}
 
 inline uint64_t frame_stride(const CnnReconfLayer& l) {
   return (uint64_t{l.h} * l.w * l.tm() + 7) / 8 * 8;
@@ -208,6 +231,129 @@ class LayerScheduler {
   CnnReconfDriver cnn_;
   AxiDmaDriver dma0_, dma1_;
 };
+
+// 3x3 max pooling, stride 3, ceil (a partial last window keeps what it has), as VGG-S.
+inline std::vector<uint8_t> maxpool3x3s3(const std::vector<uint8_t>& x, unsigned c, unsigned h, unsigned w,
+                                         unsigned& ho, unsigned& wo) {
+  ho = (h - 3 + 2) / 3 + 1, wo = (w - 3 + 2) / 3 + 1;
+  std::vector<uint8_t> o(size_t{c} * ho * wo, 0);
+  for (unsigned ch = 0; ch < c; ++ch)
+    for (unsigned r = 0; r < ho; ++r)
+      for (unsigned q = 0; q < wo; ++q) {
+        uint8_t mx = 0;
+        for (unsigned y = r * 3; y < std::min(h, r * 3 + 3); ++y)
+          for (unsigned xx = q * 3; xx < std::min(w, q * 3 + 3); ++xx)
+            mx = std::max(mx, x[(size_t{ch} * h + y) * w + xx]);
+        o[(size_t{ch} * ho + r) * wo + q] = mx;
+      }
+  return o;
+}
+
+struct NetEntry {
+  std::string name;
+  CnnReconfLayer l;
+  bool ps_pool3 = false;  // 3x3 stride-3 max pooling after the layer, on the PS (VGG-S)
+};
+
+// What the application runs: the layers (weights w [N][M][K][K], input maps fm), the
+// feature-map buffers and the weight area in DDR.
+struct AppParams {
+  Instances inst;
+  unsigned t_n = 8;
+  std::vector<NetEntry> layers;
+  std::vector<std::vector<int8_t>> w;
+  std::vector<uint8_t> fm;
+  uint64_t buf[2] = {};
+  uint64_t kern_base = 0;
+  bool verify = true;       // compare every layer's DDR output with the plain reference
+  std::string output_file;  // the last accelerator ofmaps, raw uint8 [N][H][W]
+};
+
+struct LayerResult {
+  NetEntry e;
+  LayerRun run;
+  uint64_t ddr_bytes = 0;
+  double t_ps_s = 0;  // PS work before the layer (pooling / re-packing of its ifmaps)
+};
+
+struct AppResult {
+  std::vector<LayerResult> layers;
+  uint64_t verify_errors = 0;
+};
+
+// ddr_bytes: the DDR controller's byte count (instrumentation of the measurement, not firmware).
+inline void cnn_reconf_app(Hal& hal, const XParams& xp, const AppParams& a, AppResult& res,
+                           const std::function<void(const std::string&)>& progress,
+                           const std::function<uint64_t()>& ddr_bytes) {
+  const unsigned tn = a.t_n;
+  // Input and weights are downloaded before the measured part.
+  {
+    const std::vector<uint8_t> packed = pack_ifmaps(a.fm, a.layers.front().l);
+    hal.load_ddr(a.buf[0], packed.data(), packed.size());
+  }
+  std::vector<uint64_t> kaddr, kbytes;
+  uint64_t ka = a.kern_base;
+  for (unsigned i = 0; i < a.layers.size(); ++i) {
+    const std::vector<uint8_t> kb = pack_kernels(a.w[i], a.layers[i].l, tn);
+    hal.load_ddr(ka, kb.data(), kb.size());
+    kaddr.push_back(ka);
+    kbytes.push_back(kb.size());
+    ka += (kb.size() + 4095) & ~4095ull;
+  }
+  LayerScheduler sched(hal, system_map(xp, a.inst, tn));
+  sched.init();
+  std::vector<uint8_t> cur = a.fm;  // maps [M][H][W] the current layer takes (reference side)
+  unsigned in_buf = 0;
+  for (unsigned i = 0; i < a.layers.size(); ++i) {
+    const NetEntry& e = a.layers[i];
+    progress("layer " + e.name + " (" + std::to_string(i + 1) + "/" + std::to_string(a.layers.size()) + ")");
+    LayerResult r;
+    r.e = e;
+    if (i) {
+      // Ofmaps of the layer before -> ifmaps of this one.
+      const NetEntry& p = a.layers[i - 1];
+      if (p.ps_pool3 || !layout_chains(p.l, e.l, tn)) {
+        const double t0 = hal.now_s();
+        std::vector<uint8_t> raw(ofmap_bytes(p.l, tn));
+        hal.read_ddr(a.buf[in_buf], raw.data(), raw.size());
+        std::vector<uint8_t> maps = unpack_ofmaps(raw, p.l, tn);
+        uint64_t ops = maps.size();
+        if (p.ps_pool3) {
+          unsigned ho = 0, wo = 0;
+          maps = maxpool3x3s3(maps, p.l.n, p.l.out_h(), p.l.out_w(), ho, wo);
+          ops = maps.size() * 9;
+        }
+        const std::vector<uint8_t> packed = pack_ifmaps(maps, e.l);
+        hal.compute(ps_pass_mix(raw.size(), ops, packed.size()));
+        hal.load_ddr(a.buf[in_buf], packed.data(), packed.size());
+        cur = std::move(maps);
+        r.t_ps_s = hal.now_s() - t0;
+      }
+    }
+    const uint64_t b0 = ddr_bytes();
+    r.run = sched.run_layer(e.l, a.buf[in_buf], a.buf[in_buf ^ 1], kaddr[i], kbytes[i], e.name);
+    r.ddr_bytes = ddr_bytes() - b0;
+    res.layers.push_back(r);
+    in_buf ^= 1;
+    if (a.verify || i + 1 == a.layers.size()) {
+      std::vector<uint8_t> raw(ofmap_bytes(e.l, tn));
+      hal.read_ddr(a.buf[in_buf], raw.data(), raw.size());
+      std::vector<uint8_t> got = unpack_ofmaps(raw, e.l, tn);
+      if (a.verify) {
+        const CnnReconfLayer& l = e.l;
+        const std::vector<uint8_t> ref = cnn_reconf_golden::layer(cur, a.w[i], int(l.m), int(l.n), int(l.h), int(l.w),
+                                                                  int(l.k), int(l.stride), int(l.pad), l.shift, l.pool);
+        for (size_t k = 0; k < ref.size(); ++k) res.verify_errors += ref[k] != got[k];
+      }
+      cur = std::move(got);
+    }
+  }
+  if (!a.output_file.empty()) {
+    const std::string why =
+        write_file_atomic(a.output_file, std::string(reinterpret_cast<const char*>(cur.data()), cur.size()));
+    if (!why.empty()) throw std::runtime_error("net.output_file '" + a.output_file + "': cannot be written: " + why);
+  }
+}
 
 }  // namespace cnn_reconf
 }  // namespace fw
