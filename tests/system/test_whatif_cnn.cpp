@@ -1,0 +1,105 @@
+// The architecture what-ifs of the two CNN systems (scenarios/configs/whatif/cnn_*.ini), run
+// through the binaries and checked for the direction and the size of the effect against
+// closed-form expectations:
+//  - cnn_reconf on the XCZU9EG with the Zynq-7000's DDR3 instead of the ZynqMP's DDR4;
+//  - cnn_vgg16 on the XC7Z045 with the ZynqMP's DDR4 instead of its DDR3 (the way back);
+//  - cnn_vgg16 on the XC7Z045 with T_N = 4 instead of 8, and the DSP budget check of T_N.
+// The runs are cut to the first CONV layers of VGG-16 (net.conv_layers).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "scenario_run.h"
+
+namespace {
+
+using zvp::test::kConfigDir;
+using zvp::test::metric;
+
+const zvp::test::ScenarioRunner R("whatif_cnn_");
+const std::string kWhatif = kConfigDir + "whatif/";
+
+double layer(const nlohmann::json& j, const std::string& l, const std::string& what) {
+  return metric(j, "layers." + l + "." + what);
+}
+
+// DRAM bus peaks: clock x 2 (DDR) x bus width.
+constexpr double kDdr3Zu9eg = 533.333e6 * 2 * 4;  // the Z7020's DDR3-1066, 32 bit
+constexpr double kDdr4 = 1200e6 * 2 * 8;           // DDR4-2400, 64 bit
+constexpr double kEffMax = 0.97;                   // the best UG585 efficiency (sequential reads)
+
+// A layer needs at least its DDR bytes / (efficiency x peak) of time, and at least the time
+// of its computation, which does not depend on the DRAM: the expectation is the larger one.
+double expected_ms(double t_fast_ms, double bytes, double peak) {
+  return std::max(t_fast_ms, bytes / (kEffMax * peak) * 1e3);
+}
+
+TEST(WhatifCnn, ReconfZu9egWithDdr3) {
+  const std::string cut = " --set net.conv_layers=3";
+  const auto d4 = R.run_json("cnn_reconf", "--config " + kConfigDir + "cnn_reconf_vgg16_zu9eg.ini" + cut, "reconf_ddr4");
+  const auto d3 = R.run_json("cnn_reconf", "--config " + kWhatif + "cnn_reconf_zu9eg_ddr3.ini" + cut, "reconf_ddr3");
+  EXPECT_NEAR(metric(d4, "ddr_device_peak_gbps"), kDdr4 / 1e9, 1e-6);
+  EXPECT_NEAR(metric(d3, "ddr_device_peak_gbps"), kDdr3Zu9eg / 1e9, 1e-3);
+  // The accelerator needs at most ~3 GB/s per layer: less than the DDR3's sustained bandwidth,
+  // so every layer stays compute-bound: slower by the longer DRAM latency only (< 2 %), never
+  // faster, and never faster than its bytes allow through the DDR3.
+  for (const char* l : {"conv1_1", "conv1_2", "conv2_1"}) {
+    const double t4 = layer(d4, l, "time_ms"), t3 = layer(d3, l, "time_ms");
+    const double bytes = layer(d3, l, "ddr_bytes");
+    EXPECT_GE(t3, t4) << l;
+    EXPECT_GE(t3, bytes / kDdr3Zu9eg * 1e3) << l;
+    EXPECT_LT(layer(d4, l, "ddr_gbps"), kEffMax * kDdr3Zu9eg / 1e9) << l;
+    EXPECT_NEAR(t3, expected_ms(t4, bytes, kDdr3Zu9eg), 0.02 * t3) << l;
+    EXPECT_EQ(layer(d3, l, "ddr_bytes"), layer(d4, l, "ddr_bytes")) << l;  // same work
+  }
+  EXPECT_LE(metric(d3, "ddr_bandwidth_peak_gbps"), kDdr3Zu9eg / 1e9);
+  EXPECT_GT(metric(d3, "t_conv_ms"), metric(d4, "t_conv_ms"));
+}
+
+TEST(WhatifCnn, Vgg16Z7045WithDdr4) {
+  const std::string cut = " --set net.conv_layers=2 --set net.fc=none";
+  const auto d3 = R.run_json("cnn_vgg16", "--config " + kConfigDir + "cnn_vgg16_z7045_tm8_tn8.ini" + cut, "z7045_ddr3");
+  const auto d4 = R.run_json("cnn_vgg16", "--config " + kWhatif + "cnn_vgg16_z7045_ddr4.ini" + cut, "z7045_ddr4");
+  const double peak3 = metric(d3, "ddr_device_peak_gbps") * 1e9;
+  EXPECT_NEAR(metric(d4, "ddr_device_peak_gbps"), kDdr4 / 1e9, 1e-6);
+  // conv1_1 (3 ifmaps, 64 ofmaps: little computation per byte) runs at more than 80 % of the
+  // DDR3's peak: DRAM-bound, it gets faster with DDR4, but not faster than its computation.
+  const double b11 = layer(d3, "conv1_1", "ddr_bytes");
+  EXPECT_GT(b11 / (layer(d3, "conv1_1", "time_ms") * 1e-3), 0.8 * peak3);
+  EXPECT_LT(layer(d4, "conv1_1", "time_ms"), 0.95 * layer(d3, "conv1_1", "time_ms"));
+  EXPECT_GE(layer(d4, "conv1_1", "time_ms"), b11 / kDdr4 * 1e3);
+  EXPECT_GE(layer(d3, "conv1_1", "time_ms"), b11 / peak3 * 1e3);
+  // conv1_2 (64 -> 64 maps) needs ~2.7 GB/s: compute-bound on both, the same time within 1 %.
+  EXPECT_LT(layer(d3, "conv1_2", "ddr_gbps") * 1e9, 0.6 * peak3);
+  EXPECT_NEAR(layer(d4, "conv1_2", "time_ms"), layer(d3, "conv1_2", "time_ms"), 0.01 * layer(d3, "conv1_2", "time_ms"));
+}
+
+TEST(WhatifCnn, Vgg16Z7045TileTn4) {
+  const std::string cut = " --set net.conv_layers=2 --set net.fc=none";
+  const auto t8 = R.run_json("cnn_vgg16", "--config " + kConfigDir + "cnn_vgg16_z7045_tm8_tn8.ini" + cut, "z7045_tn8");
+  const auto t4 = R.run_json("cnn_vgg16", "--config " + kWhatif + "cnn_vgg16_z7045_tn4.ini" + cut, "z7045_tn4");
+  // The design follows T_N: two S2MM streams (dma0, dma1) instead of four.
+  EXPECT_GT(metric(t4, "ips.dma1.s2mm.bytes"), 0);
+  EXPECT_EQ(t4["metrics"].count("ips.dma2.s2mm.bytes"), 0u);
+  // conv1_2 is compute-bound: N/T_N = 16 ofmap groups instead of 8, each of the same
+  // H*W*ceil(M/T_M) windows, so about twice the cycles (within 5 %: the per-group pipeline
+  // fill and the DMA programming are paid twice as often); utilisation stays.
+  const double c8 = layer(t8, "conv1_2", "cycles"), c4 = layer(t4, "conv1_2", "cycles");
+  EXPECT_NEAR(c4 / c8, 2.0, 0.1);
+  EXPECT_NEAR(layer(t4, "conv1_2", "utilisation"), layer(t8, "conv1_2", "utilisation"), 0.05);
+  // Same MACs, same bytes out; the ifmaps are streamed once per ofmap group: twice as often.
+  EXPECT_EQ(layer(t4, "conv1_2", "macs"), layer(t8, "conv1_2", "macs"));
+  EXPECT_GT(layer(t4, "conv1_2", "ddr_bytes"), 1.5 * layer(t8, "conv1_2", "ddr_bytes"));
+}
+
+TEST(WhatifCnn, TileBudgetNamesResourceNeedAndLimit) {
+  // T_N = 4 on the XC7Z020: 4 PEs of 110 DSPs (9 x 8 multipliers, the DMAC adders, two
+  // accumulators) need 440 DSP slices, twice its 220.
+  const auto r = R.run("cnn_vgg16", "--config " + kConfigDir + "cnn_vgg16_z7020_tm8_tn2.ini --set accel.t_n=4 --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("[accel]: cnn_simd: t_n = 4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("440 DSPs needed, 220 available (110 per PE)"), std::string::npos) << r.out;
+}
+
+}  // namespace
