@@ -8,6 +8,7 @@
 // GB/s; totals CONV time, FC time, GOP/s, fps, DDR bandwidth, stalls.
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <numeric>
 #include <sstream>
@@ -67,8 +68,10 @@ class CnnVgg16 final : public Scenario {
   explicit CnnVgg16(ScenarioEnv& env) : env_(env) {
     Config& c = env.cfg;
     acc_ = read_cnn_simd_config(c, "accel", CnnSimdConfig::xc7z020());
-    if (acc_.t_n > 8 && !c.has_value("bd.file"))
-      c.fail("accel.t_n", "at most 8 in the shipped designs: one 32-bit S2MM stream per DMA (T_N/2 <= 4)");
+    // T_M/2 ifmap-pair DMAs (32-bit streams into the AXIS combiner), T_N/2 of them with S2MM.
+    const unsigned ndma = acc_.t_m / 2;
+    if (acc_.t_n > acc_.t_m)
+      c.fail("accel.t_n", "at most T_M = " + std::to_string(acc_.t_m) + ": one 32-bit S2MM stream per ifmap DMA (T_N/2 <= T_M/2)");
     const std::string net = c.get_string("net.network", "vgg16", {"vgg16", "custom"}, "VGG-16, or the layers of net.layers");
     const std::string spec = c.get_string("net.layers", "16x16x16-8p", {}, "custom network: HxWxM-N[p],... (p = 2x2 max pooling)");
     auto& L = a_.layers;
@@ -136,8 +139,9 @@ class CnnVgg16 final : public Scenario {
     a_.softmax_nf = static_cast<unsigned>(c.get_int("net.softmax_nf", 4, 1, 15, "fractional bits nf of eq. 18"));
     thesis_gop_ = c.get_double("report.thesis_gop_per_pass", 0, 0, 1000, "operations per VGG-16 CONV pass as the thesis counts them (GOP); 0 = not reported");
     if (!full_vgg) thesis_gop_ = 0;  // the count is of the whole VGG-16 pass
-    for (unsigned p = 0; p < cn::kDmas; ++p)
-      a_.inst.dma[p] = c.get_string("system.dma" + std::to_string(p), a_.inst.dma[p], {},
+    a_.inst.dma.resize(ndma);
+    for (unsigned p = 0; p < ndma; ++p)
+      a_.inst.dma[p] = c.get_string("system.dma" + std::to_string(p), "dma" + std::to_string(p), {},
                                     "the design's AXI DMA instance of ifmap pair stream " + std::to_string(p));
     a_.inst.kernel_dma = c.get_string("system.kernel_dma", "kernel_dma", {}, "the design's AXI DMA instance feeding Store Kernels");
     a_.inst.cnn = c.get_string("system.cnn", "cnn", {}, "the design's cnn_simd instance");
@@ -154,16 +158,18 @@ class CnnVgg16 final : public Scenario {
     }
     a_.fm = cnn_sys::input_maps(c, input, size_t{L[0].m} * L[0].h * L[0].w, a_.seed);
 
-    // Memory: two feature-map buffers of four regions, then the kernels.
+    // Memory: two feature-map buffers of T_M/2 regions, then the kernels.
     uint64_t reg = 0;
-    for (const auto& l : L) reg = std::max({reg, cn::region_bytes(l.m, l.h, l.w), cn::region_bytes(l.n, l.ho(), l.wo())});
+    for (const auto& l : L)
+      reg = std::max({reg, cn::region_bytes(l.m, l.h, l.w, ndma), cn::region_bytes(l.n, l.ho(), l.wo(), ndma)});
     reg = (reg + 0xFFFFF) & ~0xFFFFFull;
     const uint64_t fbase = 0x01000000;
-    for (unsigned p = 0; p < cn::kDmas; ++p) {
+    for (unsigned p = 0; p < ndma; ++p) {
       a_.buf[0].region[p] = fbase + p * reg;
-      a_.buf[1].region[p] = fbase + (cn::kDmas + p) * reg;
+      a_.buf[1].region[p] = fbase + (ndma + p) * reg;
     }
-    a_.kern_base = fbase + 2 * cn::kDmas * reg;
+    a_.buf[0].n = a_.buf[1].n = ndma;
+    a_.kern_base = fbase + 2 * ndma * reg;
     uint64_t kb = 0;
     for (const auto& l : L) {
       const unsigned steps = (l.m + acc_.t_m - 1) / acc_.t_m * (l.n / acc_.t_n);
@@ -172,14 +178,22 @@ class CnnVgg16 final : public Scenario {
     if (a_.kern_base + kb > 0x30000000)  // the CPU cost model's traffic region starts there
       c.fail("net.layers", "feature maps and kernels need more than 768 MB of DRAM");
 
-    const std::string design = acc_.t_n == 8 ? "cnn_vgg16.ini" : "cnn_vgg16_tn" + std::to_string(acc_.t_n) + ".ini";
+    // The shipped design of these tile sizes: cnn_vgg16[_tm<T_M>][_tn<T_N>].ini (T_M = 8, T_N = T_M:
+    // none), or the one bd.file names.
+    const std::string design = "cnn_vgg16" + (acc_.t_m == 8 ? std::string() : "_tm" + std::to_string(acc_.t_m)) +
+                               (acc_.t_n == acc_.t_m ? std::string() : "_tn" + std::to_string(acc_.t_n)) + ".ini";
+    if (!c.has_value("bd.file") && !std::ifstream(bd::designs_dir() + "/" + design))
+      c.fail("accel.t_m", "no shipped design for T_M = " + std::to_string(acc_.t_m) + ", T_N = " + std::to_string(acc_.t_n) +
+                              " (scenarios/designs/" + design + "): name one with bd.file");
     sys_ = cnn_sys::build(env, design, 150);
-    for (const std::string& in : {a_.inst.dma[0], a_.inst.dma[1], a_.inst.dma[2], a_.inst.dma[3], a_.inst.kernel_dma})
+    std::vector<std::string> dmas = a_.inst.dma;
+    dmas.push_back(a_.inst.kernel_dma);
+    for (const std::string& in : dmas)
       if (!sys_->has_ip(in) || sys_->type_of(in) != "axi_dma") c.fail("system.dma0", "the design has no axi_dma instance '" + in + "'");
     if (!sys_->has_ip(a_.inst.cnn) || sys_->type_of(a_.inst.cnn) != "cnn_simd") c.fail("system.cnn", "the design has no cnn_simd instance '" + a_.inst.cnn + "'");
-    acc_ = sys_->ip<CnnSimd>(a_.inst.cnn).core.config();
-    if (acc_.t_m != 2 * cn::kDmas)
-      c.fail("accel.t_m", "the firmware streams T_M/2 ifmap pairs on its four DMAs: T_M = " + std::to_string(2 * cn::kDmas));
+    const CnnSimdConfig built = sys_->ip<CnnSimd>(a_.inst.cnn).core.config();
+    if (built.t_m != acc_.t_m || built.t_n != acc_.t_n)
+      c.fail("bd." + a_.inst.cnn + ".params", "the firmware is built for the tile sizes of [accel]");
     a_.t_m = acc_.t_m, a_.t_n = acc_.t_n;
     sys_->ps().cpu.set_firmware([this](Hal& hal) {
       cn::cnn_vgg16_app(hal, sys_->xparams(), a_, r_, [this](const std::string& s) { env_.report_progress(s); },

@@ -103,3 +103,34 @@ TEST(WhatifCnn, TileBudgetNamesResourceNeedAndLimit) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(WhatifCnn, Vgg16Z7020TileTm4) {
+  const std::string cut = " --set net.conv_layers=2 --set net.fc=none";
+  const auto t8 = R.run_json("cnn_vgg16", "--config " + kConfigDir + "cnn_vgg16_z7020_tm8_tn2.ini" + cut, "z7020_tm8");
+  const auto t4 = R.run_json("cnn_vgg16", "--config " + kWhatif + "cnn_vgg16_z7020_tm4.ini" + cut + " --set net.verify=true",
+                             "z7020_tm4");
+  EXPECT_EQ(metric(t4, "verify_errors"), 0);
+  // The design follows T_M: two ifmap-pair DMAs, half the multipliers per PE.
+  EXPECT_GT(metric(t4, "ips.dma1.mm2s.bytes"), 0);
+  EXPECT_EQ(t4["metrics"].count("ips.dma2.mm2s.bytes"), 0u);
+  EXPECT_EQ(metric(t8, "ips.cnn.dsps"), 220);
+  EXPECT_EQ(metric(t4, "ips.cnn.dsps"), 112);
+  // conv1_2 (M = 64): ceil(64/4) = 16 ifmap groups instead of 8 per ofmap group, each of the
+  // same H*W windows, compute-bound: twice the cycles within 5 %.
+  EXPECT_NEAR(layer(t4, "conv1_2", "cycles") / layer(t8, "conv1_2", "cycles"), 2.0, 0.1);
+  // conv1_1 (M = 3): one ifmap group either way: the same cycles within 5 %.
+  EXPECT_NEAR(layer(t4, "conv1_1", "cycles") / layer(t8, "conv1_1", "cycles"), 1.0, 0.05);
+  EXPECT_EQ(layer(t4, "conv1_2", "macs"), layer(t8, "conv1_2", "macs"));
+}
+
+TEST(WhatifCnn, TileWithoutDesignIsRefused) {
+  // T_M = 6 would need three ifmap DMAs: no shipped design; the message names the file.
+  const auto r = R.run("cnn_vgg16", "--config " + kConfigDir + "cnn_vgg16_z7045_tm8_tn8.ini --set accel.t_m=6 "
+                                    "--set accel.t_n=4 --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("cnn_vgg16_tm6_tn4.ini"), std::string::npos) << r.out;
+}
+
+}  // namespace

@@ -1,17 +1,18 @@
 // Firmware of the SIMD CNN system (thesis section 5.3.1, Figure 5.12): the layer scheduler
-// that configures, over M_AXI_GP0, the four AXI DMAs (ifmaps/ofmaps), the kernel DMA (Store
+// that configures, over M_AXI_GP0, the T_M/2 AXI DMAs of the ifmap pairs and ofmaps (four in
+// Figure 5.12, T_M = 8), the kernel DMA (Store
 // Kernels) and the accelerator, layer after layer, then the FC layers and softmax on the PS
 // (section 5.2.4). Hardware only through the HAL, the drivers and the design's parameter table
 // (the instances of Instances: XPAR_<INSTANCE>_BASEADDR, XPAR_FABRIC_<INSTANCE>_*_INTR).
 //
-// Memory layout of a feature-map buffer (Figure 5.3 packing): pair j = maps (2j, 2j+1) is
-// H*W/2 32-bit words at BAddr_j = region[j % 4] + (j / 4) * H*W/2*4. DMA p therefore reads
-// pairs p, p+4, p+8 ... = the pair p of every ifmap group (T_M = 8: four pairs per group) as
-// ONE contiguous transfer per ofmap group, and the ofmaps come back in the same layout, ready
+// Memory layout of a feature-map buffer (Figure 5.3 packing), with D = T_M/2 DMAs (regions):
+// pair j = maps (2j, 2j+1) is H*W/2 32-bit words at BAddr_j = region[j % D] + (j / D) * H*W/2*4.
+// DMA p therefore reads pairs p, p+D, p+2D ... = the pair p of every ifmap group (D pairs per
+// group) as ONE contiguous transfer per ofmap group, and the ofmaps come back in the same layout, ready
 // for the next layer. Kernels of a layer are the Figure 5.4 / eq. (15) blocks in step order
 // (for each ofmap group, every ifmap group), streamed by one kernel-DMA transfer per layer.
 //
-// Per ofmap group ng: the four MM2S transfers stream the whole input once; the T_N/2 S2MM
+// Per ofmap group ng: the D MM2S transfers stream the whole input once; the T_N/2 S2MM
 // transfers (one 32-bit stream each after AXIS-Broadcaster1) store ofmap pairs
 // ng*T_N/2 + q. The next group is programmed when the interrupts of the previous one came.
 #pragma once
@@ -38,27 +39,32 @@ namespace zvp {
 namespace fw {
 namespace cnn {
 
-constexpr unsigned kDmas = 4;
+// Most ifmap-pair DMAs (T_M <= 32).
+constexpr unsigned kMaxDmas = 16;
 
 // The design's instances the firmware drives (config keys of the system, the design's names
-// by default).
+// by default): dma[0 .. T_M/2-1], the kernel DMA, the accelerator.
 struct Instances {
-  std::string dma[kDmas] = {"dma0", "dma1", "dma2", "dma3"};
+  std::vector<std::string> dma = {"dma0", "dma1", "dma2", "dma3"};
   std::string kernel_dma = "kernel_dma", cnn = "cnn";
 };
 
 // Base addresses and IRQ_F2P lines, from the design's parameter table.
 struct SystemMap {
-  UINTPTR dma_base[kDmas] = {};
+  unsigned dmas = 4;  // T_M/2
+  UINTPTR dma_base[kMaxDmas] = {};
   UINTPTR kdma_base = 0, cnn_base = 0;
-  unsigned irq_mm2s[kDmas] = {}, irq_s2mm[kDmas] = {};
+  unsigned irq_mm2s[kMaxDmas] = {}, irq_s2mm[kMaxDmas] = {};
   unsigned irq_kdma = 0, irq_cnn = 0;
   unsigned t_m = 8, t_n = 2;
 };
 
 inline SystemMap system_map(const XParams& xp, const Instances& in, unsigned t_m, unsigned t_n) {
   SystemMap m;
-  for (unsigned p = 0; p < kDmas; ++p) {
+  m.dmas = t_m / 2;
+  if (in.dma.size() != m.dmas)
+    throw std::runtime_error("firmware: T_M = " + std::to_string(t_m) + " needs " + std::to_string(m.dmas) + " ifmap DMAs");
+  for (unsigned p = 0; p < m.dmas; ++p) {
     m.dma_base[p] = static_cast<UINTPTR>(xp.base(in.dma[p]));
     m.irq_mm2s[p] = xp.irq_line(in.dma[p], "mm2s_introut");
     if (p < t_n / 2) m.irq_s2mm[p] = xp.irq_line(in.dma[p], "s2mm_introut");
@@ -72,17 +78,18 @@ inline SystemMap system_map(const XParams& xp, const Instances& in, unsigned t_m
 }
 
 struct FmapBuffer {
-  uint64_t region[kDmas] = {};
+  unsigned n = 4;  // regions: one per ifmap DMA
+  uint64_t region[kMaxDmas] = {};
 };
 
 inline uint64_t pair_bytes(unsigned h, unsigned w) { return uint64_t{h} * (w / 2) * 4; }
 inline uint64_t pair_addr(const FmapBuffer& b, unsigned j, unsigned h, unsigned w) {
-  return b.region[j % kDmas] + uint64_t{j / kDmas} * pair_bytes(h, w);
+  return b.region[j % b.n] + uint64_t{j / b.n} * pair_bytes(h, w);
 }
-// Bytes a region needs for c maps of h x w.
-inline uint64_t region_bytes(unsigned c, unsigned h, unsigned w) {
+// Bytes a region needs for c maps of h x w, spread over n regions.
+inline uint64_t region_bytes(unsigned c, unsigned h, unsigned w, unsigned n) {
   const unsigned pairs = (c + 1) / 2;
-  return uint64_t{(pairs + kDmas - 1) / kDmas} * pair_bytes(h, w);
+  return uint64_t{(pairs + n - 1) / n} * pair_bytes(h, w);
 }
 
 // Backdoor ("JTAG download") helpers used before and after the measured run.
@@ -154,7 +161,7 @@ class LayerScheduler {
   LayerScheduler(Hal& hal, const SystemMap& map) : hal_(hal), map_(map), cnn_(map.cnn_base) {}
 
   void init() {
-    for (unsigned p = 0; p < kDmas; ++p) {
+    for (unsigned p = 0; p < map_.dmas; ++p) {
       AxiDmaDevCfg c;
       c.base = map_.dma_base[p];
       c.has_s2mm = p < map_.t_n / 2;
@@ -186,9 +193,9 @@ class LayerScheduler {
     r.kernel_bytes = kern_bytes;
     for (unsigned ng = 0; ng < ngs; ++ng) {
       if (ng > 0) wait_mm2s();
-      for (unsigned p = 0; p < kDmas; ++p)
+      for (unsigned p = 0; p < map_.dmas; ++p)
         dma_[p].simple_transfer(in.region[p], in_len, DmaDir::kToDevice);
-      r.mm2s_bytes += uint64_t{in_len} * kDmas;
+      r.mm2s_bytes += uint64_t{in_len} * map_.dmas;
       if (ng > 0) wait_s2mm(outs);
       for (unsigned q = 0; q < outs; ++q)
         dma_[q].simple_transfer(pair_addr(out, ng * outs + q, l.ho(), l.wo()), out_len,
@@ -211,7 +218,7 @@ class LayerScheduler {
 
  private:
   void wait_mm2s() {
-    for (unsigned p = 0; p < kDmas; ++p) {
+    for (unsigned p = 0; p < map_.dmas; ++p) {
       hal_.wait_irq(map_.irq_mm2s[p]);
       check(dma_[p], DmaDir::kToDevice);
     }
@@ -231,7 +238,7 @@ class LayerScheduler {
   Hal& hal_;
   SystemMap map_;
   CnnSimdDriver cnn_;
-  AxiDmaDriver dma_[kDmas];
+  AxiDmaDriver dma_[kMaxDmas];
   AxiDmaDriver kdma_;
 };
 
