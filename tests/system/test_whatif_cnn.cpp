@@ -134,3 +134,32 @@ TEST(WhatifCnn, TileWithoutDesignIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// --dump-config prints the block design with the rest of the configuration; fed back, it gives
+// the same run (every metric but the wall-clock ones).
+void dump_round_trip(const std::string& bin, const std::string& args, const std::string& name) {
+  const std::string dump = R.tmp(name + "_dump.ini");
+  const auto d = zvp::test::run_command(zvp::test::ScenarioRunner::path(bin) + " " + args + " --dump-config > " + dump);
+  ASSERT_EQ(d.code, 0) << d.out;
+  const auto a = R.run_json(bin, args, name + "_a");
+  const auto b = R.run_json(bin, "--config " + dump, name + "_b");
+  ASSERT_TRUE(a.contains("metrics") && b.contains("metrics"));
+  size_t same = 0;
+  for (auto it = a["metrics"].begin(); it != a["metrics"].end(); ++it) {
+    if (it.key().rfind("sim.", 0) == 0) continue;
+    EXPECT_EQ(it.value(), b["metrics"][it.key()]) << it.key();
+    ++same;
+  }
+  EXPECT_GT(same, 50u);
+}
+
+TEST(WhatifCnn, DumpConfigRoundTrip) {
+  dump_round_trip("cnn_vgg16", "--config " + kConfigDir + "cnn_vgg16_z7020_tm8_tn2.ini --set net.network=custom "
+                  "--set net.layers=16x16x16-8p,8x8x8-16 --set net.fc=none", "vgg16");
+  dump_round_trip("cnn_reconf", "--config " + kConfigDir + "cnn_reconf_vgg16_zu9eg.ini --set net.network=custom "
+                  "--set net.layers=16x16x8-8k3", "reconf");
+}
+
+}  // namespace
