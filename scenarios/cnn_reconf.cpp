@@ -209,8 +209,7 @@ class CnnReconfScenario final : public Scenario {
        << mv.fifo_full_cycles << " stream_stall=" << mv.stream_stall_cycles << ";";
     for (const std::string& in : {a_.inst.dma0, a_.inst.dma1}) {
       const std::string port = sys_->port_of(in, "m_axi_mm2s");
-      const unsigned pi = ZynqPs::port_index(port);
-      st << " " << port << ".stall=" << (pi < 4 ? sys_->ps().s_axi_hp[pi] : sys_->ps().s_axi_acp).stats().stall_cycles;
+      st << " " << port << ".stall=" << cnn_sys::port_stall_cycles(sys_->ps(), port);
     }
     d["stalls"] = st.str();
     char b[512];

@@ -243,8 +243,7 @@ class CnnVgg16 final : public Scenario {
       const std::string port = sys_->port_of(d, "m_axi_mm2s");
       st << " " << d << ".mm2s issue_stall=" << mv.issue_stall_cycles << " fifo_full=" << mv.fifo_full_cycles
          << " stream_stall=" << mv.stream_stall_cycles << ";";
-      const unsigned pi = ZynqPs::port_index(port);
-      st << " " << port << ".stall=" << (pi < 4 ? sys_->ps().s_axi_hp[pi] : sys_->ps().s_axi_acp).stats().stall_cycles << ";";
+      st << " " << port << ".stall=" << cnn_sys::port_stall_cycles(sys_->ps(), port) << ";";
     }
     for (unsigned p = 0; p < DdrController::kPorts; ++p) st << " ddr_port" << p << ".wait=" << sys_->ps().ddr.port_stats(p).wait_cycles << ";";
     const auto& core = sys_->ip<CnnSimd>(a_.inst.cnn).core;

@@ -37,8 +37,10 @@ inline std::unique_ptr<bd::System> build(ScenarioEnv& env, const std::string& de
   auto sys = std::make_unique<bd::System>(c, args);
   if (c.has("pl.clock_mhz") && std::fabs(sys->clock_mhz("pl") - mhz) > 1e-9) {
     std::string ports;
-    for (const char* p : {"hp0", "hp1", "hp2", "hp3", "acp"})
-      if (c.has(std::string(p) + ".clock_mhz")) ports += (ports.empty() ? "" : ", ") + std::string(p) + ".clock_mhz";
+    for (const std::string& in : sys->instances_of("axi_dma")) {
+      const std::string k = sys->port_of(in) + ".clock_mhz";
+      if (c.has(k) && ports.find(k) == std::string::npos) ports += (ports.empty() ? "" : ", ") + k;
+    }
     c.fail("pl.clock_mhz", "must equal the clock of the ports its DMAs drive (" + ports +
                                "): one PL clock; or set bd.clock.pl.mhz alone");
   }
@@ -71,6 +73,12 @@ inline uint64_t ddr_bytes(const ZynqPs& ps) {
   for (unsigned p = 0; p < DdrController::kPorts; ++p)
     b += ps.ddr.port_stats(p).read_bytes + ps.ddr.port_stats(p).write_bytes;
   return b;
+}
+
+// Stall cycles of the PS slave port (hp0..hp3, acp) a master of the design is connected to.
+inline uint64_t port_stall_cycles(ZynqPs& ps, const std::string& port) {
+  const unsigned i = ZynqPs::port_index(port);
+  return (i < 4 ? ps.s_axi_hp[i] : ps.s_axi_acp).stats().stall_cycles;
 }
 
 // One CONV layer as both systems report it.
