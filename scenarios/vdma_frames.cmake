@@ -1,6 +1,6 @@
 # Standard-IP scenario: camera -> VDMA S2MM -> frame stores -> VDMA MM2S -> video out.
 if(TARGET zvp_ip_video_sc AND TARGET zvp_ip_axi_vdma_sc AND TARGET zvp_ip_axi_timer_sc)
-  zvp_scenario(vdma_frames zvp_ip_axi_vdma_sc zvp_ip_axi_timer_sc zvp_ip_video_sc)
+  zvp_scenario(vdma_frames zvp_design)
 endif()
 
 # tests/platform/test_std_ips_sc.cpp uses the shells of the four standard IPs; a build without

@@ -38,6 +38,7 @@ class AxiVdmaCore final : public Tickable {
               AxisFifo* m_axis_mm2s, AxisFifo* s_axis_s2mm);
 
   RegBank& regs() { return regs_; }
+  const AxiVdmaConfig& config() const { return cfg_; }
   void tick(uint64_t cycle) override;
   bool idle() const override;
 

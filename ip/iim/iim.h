@@ -4,11 +4,13 @@
 // FIFOs of the domain's engine, given by the system that instantiates it.
 #pragma once
 #include <array>
+#include <memory>
 #include <string>
 
 #include <systemc>
 
 #include "ip/iim/iim_core.h"
+#include "ip/iim/iim_stream_io.h"
 #include "platform/sc/clock_domain.h"
 #include "platform/sc/reg_target.h"
 
@@ -45,6 +47,15 @@ class Iim final : public sc_core::sc_module {
   sc_core::sc_vector<sc_core::sc_signal<bool>> m_tvalid_{"m_axis_tvalid", IimCore::kRows};
   sc_core::sc_vector<sc_core::sc_signal<bool>> m_tlast_{"m_axis_tlast", IimCore::kRows};
   bool traced_ = false;
+};
+
+// The test bench of the accelerator alone (block type iim_stream_tb): a source driving the
+// frame's beats at one per cycle and four row sinks taking one beat per cycle each.
+class IimStreamTb final : public sc_core::sc_module {
+ public:
+  explicit IimStreamTb(sc_core::sc_module_name n) : sc_module(n) {}
+  std::unique_ptr<VectorSource> src;
+  std::array<std::unique_ptr<IimRowSink>, IimCore::kRows> sinks;
 };
 
 }  // namespace zvp

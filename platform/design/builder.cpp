@@ -402,7 +402,13 @@ void System::elaborate(Config& c) {
     const std::string why = write_file_atomic(xp_file_, os.str());
     if (!why.empty()) throw std::runtime_error("cannot write bd.xparameters_file '" + xp_file_ + "': " + why);
   }
-  for (const auto& ck : domain_order_) ps_->attach_domain(*domains_[ck]);
+  // The CPU's register accesses and interrupts reach only the domains of blocks with a slave or
+  // a connected interrupt; the others (a camera's pixel clock, ...) follow through their streams.
+  for (const auto& ck : domain_order_) {
+    bool cpu = false;
+    for (const auto& in : insts_) cpu |= in->clock == ck && (in->ifs.slave || !in->irq.empty());
+    if (cpu) ps_->attach_domain(*domains_[ck]);
+  }
 }
 
 IpBlock& System::block(const std::string& inst) {
@@ -457,6 +463,14 @@ void System::trace(sc_core::sc_trace_file* tf) {
   for (const auto& ck : domain_order_) domains_[ck]->set_tracing(true);
   ps_->trace(tf);
   for (auto& in : insts_) in->block->trace(tf, in->name);
+  // Every stream's TVALID at its producer, as "<stream>_tvalid".
+  stream_tvalid_ = std::make_unique<sc_core::sc_vector<sc_core::sc_signal<bool>>>("stream_tvalid", streams_.size());
+  for (size_t i = 0; i < streams_.size(); ++i) {
+    AxisFifo* f = streams_[i]->in;
+    sc_core::sc_signal<bool>* sig = &(*stream_tvalid_)[i];
+    domain(insts_[index_[streams_[i]->from]]->clock).add_trace_hook([f, sig] { sig->write(f->tvalid_last()); });
+    sc_core::sc_trace(tf, *sig, streams_[i]->name + "_tvalid");
+  }
   for (const auto& q : irq_names_)
     sc_core::sc_trace(tf, ps_->irq_f2p[q.first], "irq_f2p_" + std::to_string(q.first) + "_" + q.second);
 }

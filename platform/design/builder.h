@@ -88,7 +88,8 @@ class System {
   const XParams& xparams() const { return xp_; }
 
   void register_stats(StatsRegistry& reg) const;
-  // Sets every domain tracing and traces the PS, the IPs and the IRQ lines by their names.
+  // Sets every domain tracing and traces the PS, the IPs, the IRQ lines and every stream's
+  // TVALID ("<stream>_tvalid") by their names.
   void trace(sc_core::sc_trace_file* tf);
   // The blocks' bound on the run's simulated time (max of IpBlock::time_bound_ms()).
   double time_bound_ms() const;
@@ -111,6 +112,7 @@ class System {
   std::vector<std::unique_ptr<AxiMerge>> merges_;
   std::vector<std::unique_ptr<AxisCdc>> cdcs_;
   std::vector<std::pair<unsigned, std::string>> irq_names_;  // IRQ_F2P line, trace name
+  std::unique_ptr<sc_core::sc_vector<sc_core::sc_signal<bool>>> stream_tvalid_;  // VCD only
   XParams xp_;
   std::string xp_file_;
 };

@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -119,8 +120,10 @@ class IpBlock {
   virtual ~IpBlock() = default;
   virtual void configure(IpSetup& s) = 0;
   virtual void build(IpBuild& b) = 0;
-  // The socket of a declared master interface.
-  virtual InitiatorSocket& master(const std::string& name) = 0;
+  // The socket of a declared master interface (a block without masters keeps this one).
+  virtual InitiatorSocket& master(const std::string& name) {
+    throw std::logic_error("IP block has no AXI master " + name);
+  }
   // Bounds the sync horizon of a master's completions (see TlmMasterPort::set_lookahead).
   virtual void set_lookahead(const std::string& /*master*/, sc_core::sc_time /*t*/) {}
   virtual RegTarget* slave() { return nullptr; }

@@ -19,12 +19,27 @@ std::unique_ptr<IpBlock> make_axi_timer_block();
 #ifdef ZVP_HAS_IP_axi_vdma
 std::unique_ptr<IpBlock> make_axi_vdma_block();
 #endif
+#ifdef ZVP_HAS_IP_axis_infra
+std::unique_ptr<IpBlock> make_axis_combiner_block();
+#endif
+#ifdef ZVP_HAS_IP_iim
+std::unique_ptr<IpBlock> make_iim_block();
+std::unique_ptr<IpBlock> make_iim_stream_tb_block();
+#endif
+#ifdef ZVP_HAS_IP_video
+std::unique_ptr<IpBlock> make_axi_iic_block();
+std::unique_ptr<IpBlock> make_camera_block();
+std::unique_ptr<IpBlock> make_video_out_block();
+#endif
 
 namespace {
 using Entry = std::pair<const char*, IpFactory>;
 const std::vector<Entry>& catalog() {
   static const std::vector<Entry> c = {
       {"traffic_gen", make_traffic_gen_block},
+#ifdef ZVP_HAS_IP_video
+      {"axi_iic", make_axi_iic_block},
+#endif
 #ifdef ZVP_HAS_IP_axi_dma
       {"axi_dma", make_axi_dma_block},
 #endif
@@ -33,6 +48,19 @@ const std::vector<Entry>& catalog() {
 #endif
 #ifdef ZVP_HAS_IP_axi_vdma
       {"axi_vdma", make_axi_vdma_block},
+#endif
+#ifdef ZVP_HAS_IP_axis_infra
+      {"axis_combiner", make_axis_combiner_block},
+#endif
+#ifdef ZVP_HAS_IP_video
+      {"camera", make_camera_block},
+#endif
+#ifdef ZVP_HAS_IP_iim
+      {"iim", make_iim_block},
+      {"iim_stream_tb", make_iim_stream_tb_block},
+#endif
+#ifdef ZVP_HAS_IP_video
+      {"video_out", make_video_out_block},
 #endif
   };
   return c;
