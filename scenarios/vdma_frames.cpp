@@ -83,9 +83,8 @@ class VdmaFrames final : public Scenario {
     sys_ = std::make_unique<bd::System>(c, a);
 
     vin_ = &sys_->ip<AxiVdma>(p_.vdma_in);
-    if (p_.display) vout_ = &sys_->ip<AxiVdma>(p_.vdma_out);
+    if (p_.display) vout_ = &sys_->ip<AxiVdma>(p_.vdma_out), vo_ = &sys_->ip<VideoOut>(vout_name_);
     if (!p_.source_ddr) cam_ = &sys_->ip<Camera>(cam_name_);
-    if (p_.display) vo_ = &sys_->ip<VideoOut>(vout_name_);
     if (cam_ && (cam_->cfg.width != p_.width || cam_->cfg.height != p_.height))
       c.fail("camera.width", "must equal frames.width / frames.height");
     if (vo_ && (vo_->cfg.h_active != p_.width || vo_->cfg.v_active != p_.height))
@@ -158,8 +157,7 @@ class VdmaFrames final : public Scenario {
   fw::VdmaFramesResult r_;
   std::string cam_name_, vout_name_;
   std::unique_ptr<bd::System> sys_;
-  AxiVdma* vin_ = nullptr;
-  AxiVdma* vout_ = nullptr;
+  AxiVdma *vin_ = nullptr, *vout_ = nullptr;
   Camera* cam_ = nullptr;
   VideoOut* vo_ = nullptr;
   uint64_t display_errors_ = 0;
