@@ -33,7 +33,8 @@ constexpr double kFrameCycles = kM * kN / 8 + 7;  // the accelerator at full rat
 // of its 4 outstanding bursts against the master's 8 (1/3: 173 MB/s). The accelerator runs at
 // vdma3's pace: fps = vdma3's write rate / (m*n) in [564, 846] (1675 without the master), and
 // every lost cycle is an output stall: stall per frame = clock / fps - (m*n/8 + 7). The DDR is
-// not the bottleneck: with less traffic in total its utilisation falls.
+// not the bottleneck: with less traffic in total its utilisation falls. At 250 MB/s the master
+// gets all it asks (125 MB/s of writes) and vdma3 the rest: fps = (520 - 125) MB/s / (m*n) = 1286.
 TEST(WhatIfIim, VideoMasterOnHp3HalvesTheFrameRate) {
   const nlohmann::json a = sc.run_json(kBase, "base");
   const nlohmann::json b = sc.run_json("--config " + kCfg + "whatif/iim_video_master_hp3.ini", "video");
@@ -47,6 +48,10 @@ TEST(WhatIfIim, VideoMasterOnHp3HalvesTheFrameRate) {
   EXPECT_GT(m(b, "ips.video_tg.bytes"), 0);
   EXPECT_LT(m(b, "ddr_utilisation"), m(a, "ddr_utilisation"));
   EXPECT_EQ(m(b, "verify_errors"), 0);
+  const nlohmann::json c =
+      sc.run_json("--config " + kCfg + "whatif/iim_video_master_hp3.ini --set video_tg.rate_mbps=250", "video250");
+  const double fps_rest = (8 * kPl - 125e6) / (kM * kN);
+  EXPECT_NEAR(m(c, "fps"), fps_rest, 0.02 * fps_rest);
 }
 
 // The accelerator on clock `acc` (150 MHz, its Fmax) while the VDMAs and the combiner stay on
