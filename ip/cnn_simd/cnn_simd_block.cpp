@@ -68,8 +68,8 @@ std::unique_ptr<IpBlock> make_cnn_simd_block() {
                                            {"m_axis_ofmap", true, c.t_n * 2, true}};
       });
 }
-std::unique_ptr<IpBlock> make_axis_combiner_block() { return std::make_unique<GlueBlock<AxisCombiner, true>>(); }
-std::unique_ptr<IpBlock> make_axis_splitter_block() { return std::make_unique<GlueBlock<AxisSplitter, false>>(); }
+std::unique_ptr<IpBlock> make_cnn_axis_combiner_block() { return std::make_unique<GlueBlock<CnnAxisCombiner, true>>(); }
+std::unique_ptr<IpBlock> make_cnn_axis_splitter_block() { return std::make_unique<GlueBlock<CnnAxisSplitter, false>>(); }
 
 }  // namespace bd
 }  // namespace zvp

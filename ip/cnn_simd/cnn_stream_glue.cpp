@@ -27,17 +27,17 @@ void copy_bytes(AxisBeat& dst, unsigned d, const AxisBeat& src, unsigned so, uns
 }
 }  // namespace
 
-AxisCombiner::AxisCombiner(std::vector<AxisFifo*> in, AxisFifo& out)
+CnnAxisCombiner::CnnAxisCombiner(std::vector<AxisFifo*> in, AxisFifo& out)
     : in_(std::move(in)), out_(out), w_(in_.empty() ? 0 : in_[0]->width_bytes()) {
-  if (in_.empty()) throw std::invalid_argument("AxisCombiner: no inputs");
+  if (in_.empty()) throw std::invalid_argument("CnnAxisCombiner: no inputs");
   for (AxisFifo* f : in_)
-    if (f->width_bytes() != w_) throw std::invalid_argument("AxisCombiner: inputs of different widths");
+    if (f->width_bytes() != w_) throw std::invalid_argument("CnnAxisCombiner: inputs of different widths");
   if (out_.width_bytes() != w_ * in_.size())
-    throw std::invalid_argument("AxisCombiner: output width " + std::to_string(out_.width_bytes()) +
+    throw std::invalid_argument("CnnAxisCombiner: output width " + std::to_string(out_.width_bytes()) +
                                 " B, accepted N x input = " + std::to_string(w_ * in_.size()) + " B");
 }
 
-void AxisCombiner::tick(uint64_t) {
+void CnnAxisCombiner::tick(uint64_t) {
   unsigned ready = 0;
   for (AxisFifo* f : in_) ready += f->can_pop() ? 1 : 0;
   if (ready == 0) return;
@@ -61,24 +61,24 @@ void AxisCombiner::tick(uint64_t) {
   ++beats;
 }
 
-void AxisCombiner::register_stats(StatsRegistry& reg, const std::string& p) const {
+void CnnAxisCombiner::register_stats(StatsRegistry& reg, const std::string& p) const {
   reg.counter(p + ".beats", &beats, "beats", "combined beats");
   reg.counter(p + ".wait_cycles", &wait_cycles, "cycles",
               "cycles some input streams had a beat and others did not");
   reg.counter(p + ".stall_cycles", &stall_cycles, "cycles", "all inputs ready, output full");
 }
 
-AxisSplitter::AxisSplitter(AxisFifo& in, std::vector<AxisFifo*> out)
+CnnAxisSplitter::CnnAxisSplitter(AxisFifo& in, std::vector<AxisFifo*> out)
     : in_(in), out_(std::move(out)), w_(out_.empty() ? 0 : out_[0]->width_bytes()) {
-  if (out_.empty()) throw std::invalid_argument("AxisSplitter: no outputs");
+  if (out_.empty()) throw std::invalid_argument("CnnAxisSplitter: no outputs");
   for (AxisFifo* f : out_)
-    if (f->width_bytes() != w_) throw std::invalid_argument("AxisSplitter: outputs of different widths");
+    if (f->width_bytes() != w_) throw std::invalid_argument("CnnAxisSplitter: outputs of different widths");
   if (in_.width_bytes() != w_ * out_.size())
-    throw std::invalid_argument("AxisSplitter: input width " + std::to_string(in_.width_bytes()) +
+    throw std::invalid_argument("CnnAxisSplitter: input width " + std::to_string(in_.width_bytes()) +
                                 " B, accepted N x output = " + std::to_string(w_ * out_.size()) + " B");
 }
 
-void AxisSplitter::tick(uint64_t) {
+void CnnAxisSplitter::tick(uint64_t) {
   if (!in_.can_pop()) return;
   for (AxisFifo* f : out_)
     if (!f->can_push()) {
@@ -97,7 +97,7 @@ void AxisSplitter::tick(uint64_t) {
   ++beats;
 }
 
-void AxisSplitter::register_stats(StatsRegistry& reg, const std::string& p) const {
+void CnnAxisSplitter::register_stats(StatsRegistry& reg, const std::string& p) const {
   reg.counter(p + ".beats", &beats, "beats", "split beats");
   reg.counter(p + ".stall_cycles", &stall_cycles, "cycles", "a beat waiting, an output full");
 }

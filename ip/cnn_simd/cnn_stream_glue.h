@@ -1,8 +1,8 @@
 // AXI4-Stream glue of the CNN system of Figure 5.12 (thesis section 5.3.1), cycle-stepped:
-//  - AxisCombiner: N narrow streams -> one stream N times as wide (Xilinx AXIS Combiner): a
+//  - CnnAxisCombiner: N narrow streams -> one stream N times as wide (Xilinx AXIS Combiner): a
 //    beat leaves when every input has one and the output has room; input i becomes bytes
 //    [i*w, (i+1)*w) of the output. TLAST/TUSER of input 0.
-//  - AxisSplitter: one wide stream -> N narrow streams (AXIS Broadcaster with a TDATA remap,
+//  - CnnAxisSplitter: one wide stream -> N narrow streams (AXIS Broadcaster with a TDATA remap,
 //    output i = bytes [i*w, (i+1)*w)): a beat is taken when every output has room.
 // Both are registered by their output FIFO (one beat per cycle, one cycle of latency) and
 // hold no state besides it.
@@ -18,9 +18,9 @@ namespace zvp {
 
 class StatsRegistry;
 
-class AxisCombiner final : public Tickable {
+class CnnAxisCombiner final : public Tickable {
  public:
-  AxisCombiner(std::vector<AxisFifo*> in, AxisFifo& out);
+  CnnAxisCombiner(std::vector<AxisFifo*> in, AxisFifo& out);
   void tick(uint64_t cycle) override;
   bool idle() const override { return true; }  // no state of its own
   uint64_t beats = 0;
@@ -34,9 +34,9 @@ class AxisCombiner final : public Tickable {
   unsigned w_;
 };
 
-class AxisSplitter final : public Tickable {
+class CnnAxisSplitter final : public Tickable {
  public:
-  AxisSplitter(AxisFifo& in, std::vector<AxisFifo*> out);
+  CnnAxisSplitter(AxisFifo& in, std::vector<AxisFifo*> out);
   void tick(uint64_t cycle) override;
   bool idle() const override { return true; }
   uint64_t beats = 0;

@@ -13,6 +13,9 @@ std::unique_ptr<IpBlock> make_traffic_gen_block();
 #ifdef ZVP_HAS_IP_axi_dma
 std::unique_ptr<IpBlock> make_axi_dma_block();
 #endif
+#ifdef ZVP_HAS_IP_video
+std::unique_ptr<IpBlock> make_axi_iic_block();
+#endif
 #ifdef ZVP_HAS_IP_axi_timer
 std::unique_ptr<IpBlock> make_axi_timer_block();
 #endif
@@ -20,13 +23,37 @@ std::unique_ptr<IpBlock> make_axi_timer_block();
 std::unique_ptr<IpBlock> make_axi_vdma_block();
 #endif
 #ifdef ZVP_HAS_IP_axis_infra
+std::unique_ptr<IpBlock> make_axis_combiner_block();
+#endif
+#ifdef ZVP_HAS_IP_axis_infra
 std::unique_ptr<IpBlock> make_axis_dwidth_converter_block();
+#endif
+#ifdef ZVP_HAS_IP_video
+std::unique_ptr<IpBlock> make_camera_block();
 #endif
 #ifdef ZVP_HAS_IP_cca_2dtable
 std::unique_ptr<IpBlock> make_cca_2dtable_block();
 #endif
 #ifdef ZVP_HAS_IP_cca_onescan
 std::unique_ptr<IpBlock> make_cca_onescan_block();
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+std::unique_ptr<IpBlock> make_cnn_axis_combiner_block();
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+std::unique_ptr<IpBlock> make_cnn_axis_splitter_block();
+#endif
+#ifdef ZVP_HAS_IP_cnn_reconf
+std::unique_ptr<IpBlock> make_cnn_reconf_block();
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+std::unique_ptr<IpBlock> make_cnn_simd_block();
+#endif
+#ifdef ZVP_HAS_IP_iim
+std::unique_ptr<IpBlock> make_iim_block();
+#endif
+#ifdef ZVP_HAS_IP_iim
+std::unique_ptr<IpBlock> make_iim_stream_tb_block();
 #endif
 #ifdef ZVP_HAS_IP_stereo
 std::unique_ptr<IpBlock> make_stereo_block();
@@ -37,22 +64,21 @@ std::unique_ptr<IpBlock> make_stereo_rect_block();
 #ifdef ZVP_HAS_IP_stereo_refine
 std::unique_ptr<IpBlock> make_stereo_refine_block();
 #endif
-#ifdef ZVP_HAS_IP_cnn_reconf
-std::unique_ptr<IpBlock> make_cnn_reconf_block();
-#endif
-#ifdef ZVP_HAS_IP_cnn_simd
-std::unique_ptr<IpBlock> make_axis_combiner_block();
-std::unique_ptr<IpBlock> make_axis_splitter_block();
-std::unique_ptr<IpBlock> make_cnn_simd_block();
+#ifdef ZVP_HAS_IP_video
+std::unique_ptr<IpBlock> make_video_out_block();
 #endif
 
 namespace {
 using Entry = std::pair<const char*, IpFactory>;
+// Type name (sorted) and factory; #ifdef: the IP folder is built (ZVP_IPS).
 const std::vector<Entry>& catalog() {
   static const std::vector<Entry> c = {
       {"traffic_gen", make_traffic_gen_block},
 #ifdef ZVP_HAS_IP_axi_dma
       {"axi_dma", make_axi_dma_block},
+#endif
+#ifdef ZVP_HAS_IP_video
+      {"axi_iic", make_axi_iic_block},
 #endif
 #ifdef ZVP_HAS_IP_axi_timer
       {"axi_timer", make_axi_timer_block},
@@ -61,13 +87,37 @@ const std::vector<Entry>& catalog() {
       {"axi_vdma", make_axi_vdma_block},
 #endif
 #ifdef ZVP_HAS_IP_axis_infra
+      {"axis_combiner", make_axis_combiner_block},
+#endif
+#ifdef ZVP_HAS_IP_axis_infra
       {"axis_dwidth_converter", make_axis_dwidth_converter_block},
+#endif
+#ifdef ZVP_HAS_IP_video
+      {"camera", make_camera_block},
 #endif
 #ifdef ZVP_HAS_IP_cca_2dtable
       {"cca_2dtable", make_cca_2dtable_block},
 #endif
 #ifdef ZVP_HAS_IP_cca_onescan
       {"cca_onescan", make_cca_onescan_block},
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+      {"cnn_axis_combiner", make_cnn_axis_combiner_block},
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+      {"cnn_axis_splitter", make_cnn_axis_splitter_block},
+#endif
+#ifdef ZVP_HAS_IP_cnn_reconf
+      {"cnn_reconf", make_cnn_reconf_block},
+#endif
+#ifdef ZVP_HAS_IP_cnn_simd
+      {"cnn_simd", make_cnn_simd_block},
+#endif
+#ifdef ZVP_HAS_IP_iim
+      {"iim", make_iim_block},
+#endif
+#ifdef ZVP_HAS_IP_iim
+      {"iim_stream_tb", make_iim_stream_tb_block},
 #endif
 #ifdef ZVP_HAS_IP_stereo
       {"stereo", make_stereo_block},
@@ -78,15 +128,8 @@ const std::vector<Entry>& catalog() {
 #ifdef ZVP_HAS_IP_stereo_refine
       {"stereo_refine", make_stereo_refine_block},
 #endif
-#ifdef ZVP_HAS_IP_cnn_simd
-      {"axis_combiner", make_axis_combiner_block},
-      {"axis_splitter", make_axis_splitter_block},
-#endif
-#ifdef ZVP_HAS_IP_cnn_reconf
-      {"cnn_reconf", make_cnn_reconf_block},
-#endif
-#ifdef ZVP_HAS_IP_cnn_simd
-      {"cnn_simd", make_cnn_simd_block},
+#ifdef ZVP_HAS_IP_video
+      {"video_out", make_video_out_block},
 #endif
   };
   return c;
