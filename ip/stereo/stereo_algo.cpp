@@ -97,26 +97,27 @@ std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right,
   auto pix = [&](const uint8_t* img, long k) -> int { return (k < 0 || k >= n_pix) ? 0 : img[k]; };
 
   // Transformation (4a)/(4b) and the additional vector, for every pixel of both images.
-  std::vector<int> vec_l(n_pix * vec_len), vec_r(n_pix * vec_len);
+  std::vector<int16_t> vec_l(n_pix * vec_len), vec_r(n_pix * vec_len);
   for (int side = 0; side < 2; ++side) {
     const uint8_t* img = side == 0 ? left : right;
-    std::vector<int>& out = side == 0 ? vec_l : vec_r;
+    std::vector<int16_t>& out = side == 0 ? vec_l : vec_r;
     for (long k = 0; k < n_pix; ++k) {
-      int* e = &out[k * vec_len];
+      int16_t* e = &out[k * vec_len];
       const int centre = img[k];
       for (int dy = -st; dy <= st; ++dy) {
         for (int dx = -st; dx <= st; ++dx) {
           const int q = pix(img, k + dy * m + dx);
           const int diff = q - centre;
           const int sign = diff >= 0 ? 1 : -1;
-          e[wt * (st - dy) + (st - dx)] = sign * static_cast<int>(stereo_weight(std::abs(diff)));
+          e[wt * (st - dy) + (st - dx)] =
+              static_cast<int16_t>(sign * static_cast<int>(stereo_weight(std::abs(diff))));
           if ((dy != 0 || dx != 0) && q >= centre) ++e[wt * wt + region_of(dy, dx)];
         }
       }
     }
   }
-  static const std::vector<int> zero_vec(32 * 32, 0);
-  auto vec = [&](const std::vector<int>& v, long k) -> const int* {
+  static const std::vector<int16_t> zero_vec(32 * 32, 0);
+  auto vec = [&](const std::vector<int16_t>& v, long k) -> const int16_t* {
     return (k < 0 || k >= n_pix) ? zero_vec.data() : &v[k * vec_len];
   };
 
@@ -127,9 +128,9 @@ std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right,
   std::vector<uint32_t> mc(q_count * dr);
   for (long qi = 0; qi < q_count; ++qi) {
     const long q = q_lo + qi;
-    const int* a = vec(vec_l, q);
+    const int16_t* a = vec(vec_l, q);
     for (int dd = 0; dd < dr; ++dd) {
-      const int* b = vec(vec_r, q - (dmin + dd));
+      const int16_t* b = vec(vec_r, q - (dmin + dd));
       uint32_t sum = 0;
       for (int i = 0; i < vec_len; ++i) sum += static_cast<uint32_t>(std::abs(a[i] - b[i]));
       mc[qi * dr + dd] = sum;
@@ -149,22 +150,28 @@ std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right,
   const unsigned int_bits = p.int_bits();
   std::vector<uint8_t> disp(n_pix);
   if (score) score->assign(n_pix, 0);
+  const int wn = 2 * s + 1;
+  std::vector<unsigned> w_ref(static_cast<size_t>(wn) * wn);
+  std::vector<long> q_of(w_ref.size());
   for (long j = 0; j < n_pix; ++j) {
     uint64_t best = 0;
     int best_dd = 0;
+    // The reference window's weights do not depend on the disparity.
+    const int centre_ref = pad_l[pad + j];
+    for (int dy = -s, i = 0; dy <= s; ++dy)
+      for (int dx = -s; dx <= s; ++dx, ++i) {
+        q_of[i] = j + dy * m + dx;
+        w_ref[i] = weight[std::abs(pad_l[pad + q_of[i]] - centre_ref)];
+      }
     for (int dd = 0; dd < dr; ++dd) {
       const int d = dmin + dd;
-      const int centre_ref = pad_l[pad + j];
       const int centre_cand = pad_r[pad + j - d];
       uint64_t num = 0, den = 0;
-      for (int dy = -s; dy <= s; ++dy) {
-        for (int dx = -s; dx <= s; ++dx) {
-          const long q = j + dy * m + dx;
-          const unsigned w_ref = weight[std::abs(pad_l[pad + q] - centre_ref)];
-          const unsigned w_cand = weight[std::abs(pad_r[pad + q - d] - centre_cand)];
-          num += static_cast<uint64_t>(w_ref) * w_cand * mc[(q - q_lo) * dr + dd];
-          den += static_cast<uint64_t>(w_ref) * w_cand;
-        }
+      for (size_t i = 0; i < w_ref.size(); ++i) {
+        const long q = q_of[i];
+        const unsigned w_cand = weight[std::abs(pad_r[pad + q - d] - centre_cand)];
+        num += static_cast<uint64_t>(w_ref[i]) * w_cand * mc[(q - q_lo) * dr + dd];
+        den += static_cast<uint64_t>(w_ref[i]) * w_cand;
       }
       const uint64_t diss = stereo_ufixed_div(num, den, int_bits, p.diss_frac_bits);
       if (dd == 0 || diss < best) {

@@ -208,6 +208,18 @@ StereoCore::StereoCore(const StereoCoreConfig& cfg, AxisFifo& s_axis_left, AxisF
       c.keep_mask = 0;
   }
   for (unsigned a = 0; a < 256; ++a) shift_by_diff_[a] = shift_[weight_code_[a]];
+  // The vectorised dissimilarity multiplies by the weight codes: valid when every shift code
+  // is that multiplication and the threshold form equals the table.
+  fast_ok_ = !cfg_.reference_eval;
+  for (unsigned a = 0; a < 256; ++a) {
+    const unsigned v = weight_code_[a];
+    const unsigned thr = 16 - 4 * (a >= 4) - 4 * (a >= 8) - 4 * (a >= 16) - 2 * (a >= 32) -
+                         (a >= 48) - (a >= 64);
+    if (v != thr || shift_mul(1, shift_[v]) != v || shift_mul(65535u * 16u, shift_[v]) != 65535u * 16u * v)
+      fast_ok_ = false;
+  }
+  // 32-bit sums hold W*W products of at most 16 x 16 x 65535 (W <= 15).
+  if (uint64_t{w_} * w_ * 256u * 65535u > 0xFFFFFFFFull) fast_ok_ = false;
   // Regions of Figure 3.3 in window coordinates: register (r, c) holds the pixel sT - r rows
   // and sT - c columns from the centre, so r > sT is north and c > sT is west.
   region_.assign(wt_ * wt_, 6);
@@ -421,38 +433,63 @@ void StereoCore::fetch_stage(uint8_t left, uint8_t right) {
   }
 }
 
-void StereoCore::compute_partition(unsigned k) {
+// The dissimilarity of every disparity level of the current pixel, computed together when the
+// first partition runs (the buffers do not change during an iteration, so each partition
+// selects from the same values the hardware computes in its own cycle). The levels are the
+// inner loop, so that the compiler vectorises it: the candidate pixels, their window centres
+// and the memoised costs of one window position are contiguous across levels.
+void StereoCore::dissimilarities() {
+  using Acc = uint32_t;
   const uint64_t int_mask = (1ull << int_bits_) - 1;
   const uint64_t fix_mask = (1ull << (int_bits_ + frac_bits_)) - 1;
+  const unsigned dr = dr_;
+  Acc num[256], den[256];
+  uint8_t centre[256];
+  uint16_t mc[256];
+  std::memcpy(centre, wb_r_.at(s_, s_ + dmin_), dr);
+  std::fill_n(num, dr, Acc{0});
+  std::fill_n(den, dr, Acc{0});
+  for (unsigned r = 0; r < w_; ++r) {
+    for (unsigned c = 0; c < w_; ++c) {
+      const uint8_t* cand = wb_r_.at(r, c + dmin_);  // cand[dd]: column dmin + dd + c
+      std::memcpy(mc, mc_l_.at(r, c) + costs_off_, 2 * dr);
+      const Acc wp = w_ref_[r * w_ + c];
+      for (unsigned dd = 0; dd < dr; ++dd) {
+        const int diff = int(cand[dd]) - int(centre[dd]);
+        const unsigned a = static_cast<unsigned>(diff < 0 ? -diff : diff);
+        // weight_code_ (Figure 3.9(a)) as thresholds on |diff|; checked at construction.
+        const Acc wq = 16 - 4 * Acc(a >= 4) - 4 * Acc(a >= 8) - 4 * Acc(a >= 16) -
+                       2 * Acc(a >= 32) - Acc(a >= 48) - Acc(a >= 64);
+        const Acc ww = wq * wp;   // w(Q,C) x w(P,R)
+        num[dd] += ww * mc[dd];   // w(Q,C) x w(P,R) x MC
+        den[dd] += ww;
+      }
+    }
+  }
+  for (unsigned dd = 0; dd < dr; ++dd) {
+    over_[dd] = num[dd] > int_mask;
+    // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den): truncating, F fractional bits.
+    const uint64_t v_num = (uint64_t(num[dd]) & int_mask) << frac_bits_;
+    const uint64_t v_den = (uint64_t(den[dd]) & int_mask) << frac_bits_;
+    diss_[dd] = v_den ? ((v_num << frac_bits_) / v_den) & fix_mask : fix_mask;
+  }
+}
+
+void StereoCore::compute_partition(unsigned k) {
+  if (k == 0) {
+    if (fast_ok_) dissimilarities();
+  }
   uint64_t curr_d = 0;
   unsigned curr_idx = 0;
   for (unsigned y = 0; y < pl_; ++y) {
-    // Window Selection: candidate y of partition k is column dmin + k*Pl + y of the right
-    // buffers (disparity index k*Pl + y).
     const unsigned dd = k * pl_ + y;
-    const unsigned col = dmin_ + dd;
-    const int centre = *wb_r_.at(s_, s_ + col);
-    uint64_t num = 0, den = 0;
-    for (unsigned r = 0; r < w_; ++r) {
-      const uint8_t* cand = wb_r_.at(r, col);
-      const uint8_t* left = mc_l_.at(r, 0) + costs_off_ + 2 * dd;
-      const uint8_t* wref = &w_ref_[r * w_];
-      for (unsigned c = 0; c < w_; ++c) {
-        const ShiftCode& wq = shift_by_diff_[std::abs(cand[c] - centre)];
-        const ShiftCode& wp = shift_[wref[c]];
-        uint16_t mc;
-        std::memcpy(&mc, left + static_cast<size_t>(c) * elem_l_, 2);
-        const uint32_t par_den = shift_mul(wref[c], wq);  // w(Q,C) x w(P,R)
-        const uint32_t par_num = shift_mul(mc, wq);       // w(Q,C) x MC
-        num += shift_mul(par_num, wp);                    // w(Q,C) x w(P,R) x MC
-        den += par_den;
-      }
+    uint64_t d;
+    if (fast_ok_) {
+      d = diss_[dd];
+      if (over_[dd]) ++num_overflows;
+    } else {
+      d = dissimilarity_reference(dd);
     }
-    if (num > int_mask) ++num_overflows;
-    // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den): truncating, F fractional bits.
-    const uint64_t v_num = (num & int_mask) << frac_bits_;
-    const uint64_t v_den = (den & int_mask) << frac_bits_;
-    const uint64_t d = v_den ? ((v_num << frac_bits_) / v_den) & fix_mask : fix_mask;
     // SelectMin: the first of equal minima wins.
     if (y == 0 || d < curr_d) {
       curr_d = d;
@@ -465,6 +502,35 @@ void StereoCore::compute_partition(unsigned k) {
     min_idx_ = k * pl_ + curr_idx;
   }
   ++partitions;
+}
+
+uint64_t StereoCore::dissimilarity_reference(unsigned dd) {
+  const uint64_t int_mask = (1ull << int_bits_) - 1;
+  const uint64_t fix_mask = (1ull << (int_bits_ + frac_bits_)) - 1;
+  // Window Selection: candidate dd is column dmin + dd of the right buffers.
+  const unsigned col = dmin_ + dd;
+  const int centre = *wb_r_.at(s_, s_ + col);
+  uint64_t num = 0, den = 0;
+  for (unsigned r = 0; r < w_; ++r) {
+    const uint8_t* cand = wb_r_.at(r, col);
+    const uint8_t* left = mc_l_.at(r, 0) + costs_off_ + 2 * dd;
+    const uint8_t* wref = &w_ref_[r * w_];
+    for (unsigned c = 0; c < w_; ++c) {
+      const ShiftCode& wq = shift_by_diff_[std::abs(cand[c] - centre)];
+      const ShiftCode& wp = shift_[wref[c]];
+      uint16_t mc;
+      std::memcpy(&mc, left + static_cast<size_t>(c) * elem_l_, 2);
+      const uint32_t par_den = shift_mul(wref[c], wq);  // w(Q,C) x w(P,R)
+      const uint32_t par_num = shift_mul(mc, wq);       // w(Q,C) x MC
+      num += shift_mul(par_num, wp);                    // w(Q,C) x w(P,R) x MC
+      den += par_den;
+    }
+  }
+  if (num > int_mask) ++num_overflows;
+  // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den): truncating, F fractional bits.
+  const uint64_t v_num = (num & int_mask) << frac_bits_;
+  const uint64_t v_den = (den & int_mask) << frac_bits_;
+  return v_den ? ((v_num << frac_bits_) / v_den) & fix_mask : fix_mask;
 }
 
 void StereoCore::register_stats(StatsRegistry& reg, const std::string& prefix) const {

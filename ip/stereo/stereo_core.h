@@ -39,6 +39,10 @@ struct StereoCoreConfig {
   // true: 32-bit words, disparity | minD << 8 (minD saturated to 24 bits), for the keep_best
   // uniqueness check. The stream's width follows (1 or 4 bytes).
   bool score_out = false;
+  // Simulation only (results and cycles identical): true evaluates every dissimilarity level
+  // in its own partition with the shift codes of Figure 3.12, as written; false (default)
+  // computes all levels of a pixel together as products, vectorised (tests hold both equal).
+  bool reference_eval = false;
 
   unsigned dr() const { return dmax - dmin + 1; }
   unsigned h() const { return dr() / pl; }
@@ -132,6 +136,8 @@ class StereoCore final : public Tickable {
   void fetch_stage(uint8_t left, uint8_t right);
   void transform(const StereoWindowBuffer& win, bool in_frame, uint8_t* vec) const;
   void compute_partition(unsigned k);
+  void dissimilarities();
+  uint64_t dissimilarity_reference(unsigned dd);
 
   StereoCoreConfig cfg_;
   AxisFifo& in_l_;
@@ -171,6 +177,9 @@ class StereoCore final : public Tickable {
   std::vector<uint8_t> rec_l_, rec_r_, zero_l_, zero_r_;
   std::vector<uint8_t> w_ref_;  // ComputeWeights over the left window of the current pixel
   uint64_t min_d_ = 0;
+  bool fast_ok_ = false;
+  uint64_t diss_[256] = {};  // dissimilarity of each level of the current pixel
+  bool over_[256] = {};      // its numerator wrapped the integer bits
   unsigned min_idx_ = 0;
   uint8_t last_id_ = 0, last_dest_ = 0;
 };

@@ -70,7 +70,7 @@ struct RunResult {
   std::vector<uint64_t> sink_cycles;
   uint64_t start_cycle = 0;
   uint64_t busy = 0, starve = 0, stall = 0, frame_start = 0, frame_end = 0, frame_cycles = 0;
-  uint64_t cycles_run = 0;
+  uint64_t cycles_run = 0, overflows = 0;
   double wall_s = 0;
 };
 
@@ -108,6 +108,7 @@ RunResult run_core(const StereoCoreConfig& cfg, const Pair& p, const RunOpts& o 
   r.busy = core.busy_cycles;
   r.starve = core.starve_cycles;
   r.stall = core.stall_cycles;
+  r.overflows = core.num_overflows;
   r.frame_start = core.last_frame_start;
   r.frame_end = core.last_frame_end;
   uint32_t fc = 0;
@@ -247,6 +248,39 @@ TEST(StereoCore, PrintedHlsWidthsWrapLikeGolden) {
   RunResult r = run_core(cfg, p);
   auto gold = zvp::stereo_disparity(p.left.data(), p.right.data(), p.width, p.height, cfg.algo());
   EXPECT_EQ(r.disp, gold);
+}
+
+// The vectorised evaluation (all levels of a pixel at once) against the shift codes of Figure
+// 3.12 evaluated per partition: same disparities, scores, overflow count and cycles, also with
+// throttled input and output and a wrapping numerator.
+TEST(StereoCore, VectorisedLevelsEqualReferenceEvaluation) {
+  Pair p = crop_pair("tsukuba", 60, 150, 80, 20);
+  for (auto [wt, w, dmin, dmax, pl, int_bits] :
+       {std::tuple{5u, 5u, 0u, 15u, 4u, 21u}, std::tuple{3u, 7u, 2u, 13u, 3u, 0u},
+        std::tuple{5u, 15u, 0u, 7u, 2u, 0u}}) {
+    for (unsigned throttle : {1u, 3u}) {
+      StereoCoreConfig cfg = make_cfg(p.width, p.height, wt, w, dmin, dmax, pl);
+      cfg.score_out = true;
+      cfg.diss_int_bits = int_bits;
+      RunOpts o;
+      o.src_interval = throttle;
+      o.sink_interval = throttle == 1 ? 1 : 5;
+      RunResult fast = run_core(cfg, p, o);
+      cfg.reference_eval = true;
+      RunResult ref = run_core(cfg, p, o);
+      ASSERT_EQ(fast.beats.size(), ref.beats.size());
+      for (size_t i = 0; i < ref.beats.size(); ++i)
+        ASSERT_EQ(fast.beats[i].data[0], ref.beats[i].data[0]) << "pixel " << i << " W=" << w;
+      EXPECT_EQ(fast.sink_cycles, ref.sink_cycles);
+      EXPECT_EQ(fast.busy, ref.busy);
+      EXPECT_EQ(fast.starve, ref.starve);
+      EXPECT_EQ(fast.stall, ref.stall);
+      EXPECT_EQ(fast.overflows, ref.overflows);
+      if (int_bits == 21) {
+        EXPECT_GT(ref.overflows, 0u);
+      }
+    }
+  }
 }
 
 // ---- timing ---------------------------------------------------------------------------------
