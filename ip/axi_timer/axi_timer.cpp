@@ -21,6 +21,7 @@ AxiTimer::AxiTimer(sc_core::sc_module_name name, ClockDomain& dom, const AxiTime
       s_axi_lite("s_axi_lite", core.regs(), &dom, dom.period() * 2.0),
       dom_(dom) {
   dom.engine().add(&core);
+  core.set_clock([&dom] { return dom.current_cycle(); });
 }
 
 void AxiTimer::connect_irq(sc_core::sc_signal<bool>* interrupt) {

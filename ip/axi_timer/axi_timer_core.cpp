@@ -31,6 +31,7 @@ AxiTimerCore::AxiTimerCore(const AxiTimerConfig& cfg) : cfg_(cfg) {
     RegDef cs{t ? "TCSR1" : "TCSR0", 0, t ? kTcsr1Writable : kTcsr0Writable, kTint, nullptr,
               nullptr};
     cs.on_write = [this, t](uint32_t stored, uint32_t written) {
+      settle_all();
       // ENALL is one bit seen in both TCSRs.
       const uint32_t other = t ? kTcsr0 : kTcsr1;
       if (regs_.has(other)) {
@@ -42,9 +43,11 @@ AxiTimerCore::AxiTimerCore(const AxiTimerConfig& cfg) : cfg_(cfg) {
       if (t == 0 && !cfg_.enable_timer1) regs_.clear_bits(kTcsr0, kCasc);
     };
     regs_.add(base + 0x00, cs);
-    regs_.add(base + 0x04, RegDef{t ? "TLR1" : "TLR0", 0, max_, 0, nullptr, nullptr});
+    RegDef lr{t ? "TLR1" : "TLR0", 0, max_, 0, nullptr, nullptr};
+    lr.on_write = [this](uint32_t, uint32_t) { settle_all(); };
+    regs_.add(base + 0x04, lr);
     RegDef cr{t ? "TCR1" : "TCR0", 0, 0, 0, nullptr, nullptr};
-    cr.on_read = [this, t](uint32_t) { return tcr_[t]; };
+    cr.on_read = [this, t](uint32_t) { return counter(t); };
     regs_.add(base + 0x08, cr);
   }
 }
@@ -63,10 +66,60 @@ bool AxiTimerCore::irq() const {
 }
 
 bool AxiTimerCore::idle() const {
-  // A running counter changes every cycle; the engine must not skip it.
-  for (unsigned t = 0; t < 2; ++t)
+  // A running counter changes every cycle; the engine must not skip it unless it coasts to a
+  // terminal count it will be woken for.
+  for (unsigned t = 0; t < 2; ++t) {
+    if (coast_[t]) {
+      if (now_() >= wrap_cycle_[t]) return false;
+      continue;
+    }
     if ((tcsr(t) & (kEnt | kEnall | kLoad)) || reload_[t]) return false;
+  }
   return true;
+}
+
+uint64_t AxiTimerCore::next_event() const {
+  uint64_t c = kNever;
+  for (unsigned t = 0; t < 2; ++t)
+    if (coast_[t] && wrap_cycle_[t] < c) c = wrap_cycle_[t];
+  return c;
+}
+
+uint64_t AxiTimerCore::coasted(unsigned t) const {
+  if (!coast_[t]) return 0;
+  const uint64_t c = now_();
+  return c > base_cycle_[t] ? c - base_cycle_[t] : 0;
+}
+
+uint32_t AxiTimerCore::counter(unsigned t) const {
+  const uint32_t n = static_cast<uint32_t>(coasted(t));
+  return (coast_down_[t] ? tcr_[t] - n : tcr_[t] + n) & max_;
+}
+
+void AxiTimerCore::settle(unsigned t, uint64_t cycle) {
+  if (!coast_[t]) return;
+  const uint64_t n = cycle > base_cycle_[t] ? cycle - base_cycle_[t] : 0;
+  const uint32_t n32 = static_cast<uint32_t>(n);
+  tcr_[t] = (coast_down_[t] ? tcr_[t] - n32 : tcr_[t] + n32) & max_;
+  count_cycles[t] += n;
+  coast_[t] = false;
+}
+
+void AxiTimerCore::settle_all() {
+  // A register write lands before the tick of the cycle now_() names; the counter is brought
+  // up to that cycle with the direction it counted in, and ticks normally from there on.
+  for (unsigned t = 0; t < 2; ++t)
+    if (coast_[t]) settle(t, now_());
+}
+
+void AxiTimerCore::maybe_coast(unsigned t, uint64_t next) {
+  const uint32_t c = tcsr(t);
+  if (!now_ || (c & kLoad) || reload_[t] || !enabled(t)) return;
+  coast_down_[t] = (c & kUdt) != 0;
+  coast_[t] = true;
+  base_cycle_[t] = next;
+  // The tick at base + k sees tcr_ +/- k; the wrap is the tick that sees the terminal count.
+  wrap_cycle_[t] = next + (coast_down_[t] ? tcr_[t] : max_ - tcr_[t]);
 }
 
 void AxiTimerCore::set_tint(unsigned t) {
@@ -125,19 +178,31 @@ void AxiTimerCore::step64() {
   tcr_[1] = static_cast<uint32_t>(v >> 32);
 }
 
-void AxiTimerCore::tick(uint64_t) {
+void AxiTimerCore::tick(uint64_t cycle) {
   if (cfg_.enable_timer1 && (tcsr(0) & kCasc)) {
     step64();
     return;
   }
-  step32(0);
-  if (cfg_.enable_timer1) step32(1);
+  for (unsigned t = 0; t < (cfg_.enable_timer1 ? 2u : 1u); ++t) {
+    if (coast_[t]) {
+      if (cycle < wrap_cycle_[t]) continue;
+      settle(t, cycle);
+    }
+    step32(t);
+    maybe_coast(t, cycle + 1);
+  }
 }
 
 void AxiTimerCore::register_stats(StatsRegistry& reg, const std::string& p) const {
-  reg.counter(p + ".timer0.count_cycles", &count_cycles[0], "cycles", "cycles timer 0 counted");
+  reg.derived(
+      p + ".timer0.count_cycles",
+      [this] { return static_cast<double>(count_cycles[0] + coasted(0)); }, "cycles",
+      "cycles timer 0 counted");
   reg.counter(p + ".timer0.events", &events[0], "events", "timer 0 terminal-count events");
-  reg.counter(p + ".timer1.count_cycles", &count_cycles[1], "cycles", "cycles timer 1 counted");
+  reg.derived(
+      p + ".timer1.count_cycles",
+      [this] { return static_cast<double>(count_cycles[1] + coasted(1)); }, "cycles",
+      "cycles timer 1 counted");
   reg.counter(p + ".timer1.events", &events[1], "events", "timer 1 terminal-count events");
 }
 

@@ -3,6 +3,7 @@
 // time the thesis's hardware/software phases (frame time, per-layer time).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "ip/axi_timer/axi_timer_regs.h"
@@ -25,8 +26,16 @@ class AxiTimerCore final : public Tickable {
   RegBank& regs() { return regs_; }
   void tick(uint64_t cycle) override;
   bool idle() const override;
+  uint64_t next_event() const override;
   bool irq() const;
-  uint32_t counter(unsigned t) const { return tcr_[t]; }
+  uint32_t counter(unsigned t) const;
+
+  // Counting by arithmetic instead of by tick (same values in every cycle): `now` returns the
+  // cycle whose edge comes next (a register access now takes effect before that edge's tick).
+  // While a timer counts freely, TCR is start value +/- elapsed cycles, the core reports itself
+  // idle and asks to be ticked again at its terminal count (next_event). Without a clock the
+  // core steps every cycle.
+  void set_clock(std::function<uint64_t()> now) { now_ = std::move(now); }
 
   uint64_t count_cycles[2] = {0, 0};  // cycles each timer counted
   uint64_t events[2] = {0, 0};        // terminal-count events (TINT set)
@@ -38,6 +47,10 @@ class AxiTimerCore final : public Tickable {
   bool enabled(unsigned t) const;
   uint32_t tcsr(unsigned t) const { return regs_.get(t ? axi_timer::kTcsr1 : axi_timer::kTcsr0); }
   void set_tint(unsigned t);
+  void settle(unsigned t, uint64_t cycle);  // the counter as of `cycle` (before its tick)
+  void settle_all();                        // before a register write
+  void maybe_coast(unsigned t, uint64_t next);
+  uint64_t coasted(unsigned t) const;  // counting cycles not yet added to count_cycles
 
   AxiTimerConfig cfg_;
   uint32_t max_;
@@ -45,6 +58,11 @@ class AxiTimerCore final : public Tickable {
   uint32_t tcr_[2] = {0, 0};
   bool reload_[2] = {false, false};  // a terminal count happened: load TLR on the next edge
   bool held_[2] = {false, false};    // hold mode stopped at the terminal count
+  std::function<uint64_t()> now_;
+  bool coast_[2] = {false, false};   // counting by arithmetic since base_cycle_
+  bool coast_down_[2] = {false, false};
+  uint64_t base_cycle_[2] = {0, 0};  // first tick not yet applied to tcr_
+  uint64_t wrap_cycle_[2] = {0, 0};  // the tick that reaches the terminal count
 };
 
 }  // namespace zvp

@@ -150,6 +150,11 @@ sc_time ClockDomain::local_time() const {
   return sleeping_ && now > t ? now : t;
 }
 
+uint64_t ClockDomain::current_cycle() const {
+  if (!sleeping_) return eng_.cycle();
+  return std::max(eng_.cycle(), cycle_at(sc_core::sc_time_stamp()));
+}
+
 bool ClockDomain::masters_busy() const {
   for (const auto& m : masters_)
     if (m->outstanding() > 0) return true;
@@ -203,6 +208,12 @@ void ClockDomain::run() {
     }
     const bool idle = eng_.all_idle() && !tick_once_;
     if (idle && !masters_busy()) {
+      // A core that must act by itself later (a timer's terminal count) wakes the domain then.
+      const uint64_t ev = eng_.next_event();
+      if (ev != kNever) {
+        const sc_time te = time_of(std::max(ev, c));
+        wake_ev_.notify(te > now ? te - now : SC_ZERO_TIME);
+      }
       sleeping_ = true;
       wait(wake_ev_);
       sleeping_ = false;
@@ -227,7 +238,7 @@ void ClockDomain::run() {
       }
     }
     if (idle) {  // every core waits for the bus: jump to the next cycle anything can happen in
-      uint64_t target = next_done;
+      uint64_t target = std::min(next_done, eng_.next_event());
       if (bounded) target = std::min(target, cycle_at(horizon));
       if (target != kNever && target > c) {
         skipped_cycles += target - c;

@@ -121,6 +121,8 @@ class ClockDomain final : public sc_core::sc_module {
   void wake_at(const sc_core::sc_time& t);
   // The time up to which this domain has simulated (the kernel time while it sleeps).
   sc_core::sc_time local_time() const;
+  // The cycle a register access arriving now takes effect at (before that cycle's tick).
+  uint64_t current_cycle() const;
   bool sleeping() const { return sleeping_; }
 
   uint64_t syncs = 0, active_cycles = 0, skipped_cycles = 0;

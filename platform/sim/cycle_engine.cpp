@@ -1,5 +1,7 @@
 #include "cycle_engine.h"
 
+#include <algorithm>
+
 namespace zvp {
 
 AxisFifo& CycleEngine::make_fifo(const std::string& name, unsigned width_bytes, unsigned depth) {
@@ -20,6 +22,12 @@ bool CycleEngine::all_idle() const {
   for (const AxisFifo* f : fifos_)
     if (!f->empty_and_quiet()) return false;
   return true;
+}
+
+uint64_t CycleEngine::next_event() const {
+  uint64_t c = kNever;
+  for (const Tickable* t : comps_) c = std::min(c, t->next_event());
+  return c;
 }
 
 uint64_t CycleEngine::run_until(const std::function<bool()>& done, uint64_t max_cycles) {

@@ -27,6 +27,9 @@ class Tickable {
   // register write, a bus response). The engine may skip cycles only when every component
   // is idle and no FIFO holds data; idle components are not ticked during the skip.
   virtual bool idle() const { return false; }
+  // For an idle component: the earliest cycle it must be ticked again without any input (a
+  // timer reaching its terminal count), kNever if none. The engine's owner does not skip it.
+  virtual uint64_t next_event() const { return kNever; }
 };
 
 class CycleEngine {
@@ -45,6 +48,7 @@ class CycleEngine {
   // Returns the cycles stepped.
   uint64_t run_until(const std::function<bool()>& done, uint64_t max_cycles = kNever);
   bool all_idle() const;
+  uint64_t next_event() const;  // the earliest next_event() of the components
 
   const std::vector<AxisFifo*>& fifos() const { return fifos_; }
 

@@ -2,6 +2,8 @@
 // period TLR+2 / MAX-TLR+2, hold mode, LOAD, W1C, cascade.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "ip/axi_timer/axi_timer_core.h"
 #include "platform/sim/stats.h"
 
@@ -190,4 +192,80 @@ TEST(AxiTimer, Stats) {
   r.wr(kTcsr0, kEnt);
   for (int i = 0; i < 9; ++i) r.eng.step();
   EXPECT_EQ(reg.get("timer.timer0.count_cycles"), 9.0);
+}
+
+// Counting by arithmetic (set_clock): a core ticked only when it is not idle, at its
+// next_event() and after each register access (as a clock domain does) reads the same TCR,
+// TCSR and interrupt at every access and counts the same cycles as a core ticked every cycle,
+// under random programming (up/down, auto-reload and hold, LOAD, ENALL, W1C, cascade, 8- and
+// 32-bit counters).
+TEST(AxiTimer, ArithmeticCountingEqualsTickingEveryCycle) {
+  uint64_t skipped = 0;
+  for (unsigned width : {8u, 12u, 32u}) {
+    for (uint32_t seed = 1; seed <= 20; ++seed) {
+      AxiTimerConfig cfg;
+      cfg.counter_width_bits = width;
+      AxiTimerCore a(cfg), b(cfg);
+      uint64_t now = 0;
+      b.set_clock([&now] { return now; });
+      std::mt19937 rng(seed * 7919u + width);
+      const uint32_t modes[] = {kEnt,
+                                kEnt | kEnit,
+                                kEnt | kArht | kEnit,
+                                kEnt | kUdt | kArht | kEnit,
+                                kEnt | kUdt,
+                                kLoad,
+                                kEnall | kArht,
+                                0,
+                                kTint,
+                                kEnt | kCasc | kArht | kEnit};
+      uint64_t ticked = 0, accesses = 0;
+      bool once = false;
+      uint64_t next_access = rng() % 50;
+      for (now = 0; now < 200000; ++now) {
+        if (now == next_access) {
+          ++accesses;
+          const unsigned op = rng() % 8;
+          const uint32_t t = (rng() % 2) ? kTimer1Offset : 0;
+          uint32_t va = 0, vb = 0;
+          if (op < 3) {
+            const uint32_t m = modes[rng() % 10];
+            ASSERT_EQ(a.regs().write(t + kTcsr0, m), b.regs().write(t + kTcsr0, m));
+          } else if (op == 3) {
+            const uint32_t v = (rng() % 4 == 0) ? ~0u - rng() % 300 : rng() % 3000;
+            a.regs().write(t + kTlr0, v);
+            b.regs().write(t + kTlr0, v);
+          } else {
+            for (uint32_t off : {kTcr0, kTcsr0}) {
+              a.regs().read(t + off, va);
+              b.regs().read(t + off, vb);
+              ASSERT_EQ(va, vb) << "width " << width << " seed " << seed << " cycle " << now
+                                << " offset " << (t + off);
+            }
+          }
+          ASSERT_EQ(a.irq(), b.irq()) << "cycle " << now;
+          once = true;
+          next_access = now + 1 + (rng() % 8 == 0 ? rng() % 5000 : rng() % 40);
+        }
+        a.tick(now);
+        if (once || !b.idle() || b.next_event() <= now) {
+          b.tick(now);
+          ++ticked;
+        }
+        once = false;
+      }
+      StatsRegistry ra, rb;
+      a.register_stats(ra, "t");
+      b.register_stats(rb, "t");
+      for (const char* k : {"t.timer0.count_cycles", "t.timer1.count_cycles", "t.timer0.events",
+                            "t.timer1.events"})
+        EXPECT_EQ(ra.get(k), rb.get(k)) << k << " width " << width << " seed " << seed;
+      EXPECT_GT(accesses, 300u);
+      if (width == 8) {
+        EXPECT_GT(ra.get("t.timer0.events"), 0.0);
+      }
+      skipped += 200000 - ticked;
+    }
+  }
+  EXPECT_GT(skipped, 1000000u);  // the arithmetic core was not simply ticked every cycle
 }
