@@ -26,13 +26,14 @@ void ByteRing::push(const uint8_t* p, size_t n) {
   const size_t first = std::min(n, cap - tail_);
   std::memcpy(buf_.data() + tail_, p, first);
   if (n > first) std::memcpy(buf_.data(), p + first, n - first);
-  tail_ = (tail_ + n) % cap;
+  tail_ += n;  // n <= cap
+  if (tail_ >= cap) tail_ -= cap;
   size_ += n;
 }
 
 void ByteRing::push_byte(uint8_t b) {
   buf_[tail_] = b;
-  tail_ = (tail_ + 1) % buf_.size();
+  if (++tail_ == buf_.size()) tail_ = 0;
   ++size_;
 }
 
@@ -41,7 +42,8 @@ void ByteRing::pop(uint8_t* p, size_t n) {
   const size_t first = std::min(n, cap - head_);
   std::memcpy(p, buf_.data() + head_, first);
   if (n > first) std::memcpy(p + first, buf_.data(), n - first);
-  head_ = (head_ + n) % cap;
+  head_ += n;
+  if (head_ >= cap) head_ -= cap;
   size_ -= n;
 }
 
@@ -85,6 +87,7 @@ void Mm2sMover::configure(const MoverConfig& cfg, BusMasterIf* bus, AxisFifo* ou
   slots_.assign(cfg.max_outstanding, MoverSlot{});
   for (auto& s : slots_) s.buf.assign(size_t(cfg.max_burst_beats) * cfg.mm_bytes, 0);
   fifo_.init(cfg.fifo_bytes);
+  ndone_ = 0;
   abort();
 }
 
@@ -99,6 +102,7 @@ void Mm2sMover::abort() {
     if (s.done) {  // returned but not yet committed: free it now
       s.busy = s.done = s.stale = false;
       --outstanding_;
+      --ndone_;
     } else {
       s.stale = true;
     }
@@ -120,10 +124,12 @@ void Mm2sMover::on_response(BusRequest* r, uint64_t) {
     return;
   }
   s->done = true;
+  ++ndone_;
   if (r->resp != BusResp::Okay && error == BusResp::Okay) error = r->resp;
 }
 
 void Mm2sMover::commit_in_order() {
+  if (ndone_ == 0) return;  // no response waiting to be committed
   bool moved = true;
   while (moved) {
     moved = false;
@@ -133,6 +139,7 @@ void Mm2sMover::commit_in_order() {
         reserved_ -= s.req.len;
         s.busy = s.done = false;
         --outstanding_;
+        --ndone_;
         ++commit_seq_;
         moved = true;
       }

@@ -145,6 +145,7 @@ class Mm2sMover final : public BusClient {
   uint64_t next_seq_ = 0, commit_seq_ = 0;
   uint64_t reserved_ = 0;  // FIFO bytes promised to bursts in flight
   unsigned outstanding_ = 0;
+  unsigned ndone_ = 0;     // slots returned and not yet committed
   uint8_t tmp_[64] = {};
 };
 

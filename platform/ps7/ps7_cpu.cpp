@@ -249,7 +249,8 @@ void Ps7Cpu::timed_wait(const sc_time& d) {
 sc_time Ps7Cpu::mmio_horizon() const {
   const sc_time now = sc_core::sc_time_stamp();
   const sc_time irq_entry = period_ * p_.irq_latency_cycles;
-  const sc_time far = now + sc_time(1, sc_core::SC_SEC);
+  static const sc_time kSecond(1, sc_core::SC_SEC);  // the resolution is fixed by now
+  const sc_time far = now + kSecond;
   sc_time h = far;
   switch (main_) {
     case Activity::Off: break;

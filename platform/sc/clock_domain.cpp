@@ -106,6 +106,7 @@ uint64_t TlmMasterPort::next_done_cycle() const {
 
 ClockDomain::ClockDomain(sc_core::sc_module_name name, double mhz, unsigned quantum_cycles)
     : sc_module(name), mhz_(mhz), period_(1e6 / mhz, sc_core::SC_PS), quantum_(quantum_cycles) {
+  if (period_.value() != 0) exact_cycles_ = ((1ull << 52) - 1) / period_.value();
   SC_THREAD(run);
 }
 

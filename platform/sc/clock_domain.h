@@ -94,7 +94,11 @@ class ClockDomain final : public sc_core::sc_module {
   sc_core::sc_time period() const { return period_; }
   // The first cycle whose edge is at or after time t.
   uint64_t cycle_at(const sc_core::sc_time& t) const;
-  sc_core::sc_time time_of(uint64_t cycle) const { return period_ * static_cast<double>(cycle); }
+  sc_core::sc_time time_of(uint64_t cycle) const {
+    // sc_time's period x double(cycle) rounds the product; below 2^52 it is the exact integer.
+    if (cycle <= exact_cycles_) return sc_core::sc_time::from_value(period_.value() * cycle);
+    return period_ * static_cast<double>(cycle);
+  }
 
   TlmMasterPort& add_master(const std::string& name, unsigned max_outstanding, int master_id = -1);
   // An interrupt output: probe() is sampled after every cycle; a change drives `out` at the
@@ -137,6 +141,7 @@ class ClockDomain final : public sc_core::sc_module {
   double mhz_;
   sc_core::sc_time period_;
   unsigned quantum_;
+  uint64_t exact_cycles_ = 0;  // time_of() is an integer product up to this cycle
   CycleEngine eng_;
   std::vector<std::unique_ptr<TlmMasterPort>> masters_;
   struct Irq {

@@ -14,6 +14,8 @@ AxisFifo::AxisFifo(std::string name, unsigned width_bytes, unsigned depth)
                                 std::to_string(width_bytes_) + " bytes, accepted 1..64");
   if (depth_ < 1)
     throw std::invalid_argument("stream '" + name_ + "': depth 0, accepted >= 1");
+  q_.resize(depth_);
+  full_keep_ = width_bytes_ >= 64 ? ~0ull : (1ull << width_bytes_) - 1;
 }
 
 bool AxisFifo::try_push(const AxisBeat& b) {
@@ -22,7 +24,10 @@ bool AxisFifo::try_push(const AxisBeat& b) {
     stalled_ = true;
     return false;
   }
-  q_.push_back(b);
+  unsigned tail = head_ + size_;
+  if (tail >= depth_) tail -= depth_;
+  q_[tail] = b;
+  ++size_;
   pushed_ = true;
   return true;
 }
@@ -34,13 +39,13 @@ bool AxisFifo::try_pop(AxisBeat& b) {
     starved_ = true;
     return false;
   }
-  b = q_.front();
-  q_.pop_front();
+  b = q_[head_];
+  if (++head_ == depth_) head_ = 0;
+  --size_;
   popped_ = true;
   ++beats;
-  uint64_t k = b.keep;
-  if (width_bytes_ < 64) k &= (1ull << width_bytes_) - 1;
-  bytes += std::bitset<64>(k).count();
+  const uint64_t k = b.keep & full_keep_;
+  bytes += k == full_keep_ ? width_bytes_ : std::bitset<64>(k).count();
   return true;
 }
 
@@ -54,9 +59,9 @@ void AxisFifo::commit() {
   if (pushed_) ++count_;
   visible_ = count_;
   if (count_ > max_occupancy) max_occupancy = count_;
-  if (!q_.empty()) {
-    tlast_ = q_.front().last;
-    tuser_ = q_.front().user;
+  if (size_ != 0) {
+    tlast_ = q_[head_].last;
+    tuser_ = q_[head_].user;
   }
   pushed_ = popped_ = stalled_ = starved_ = pop_wanted_ = false;
 }

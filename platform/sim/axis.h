@@ -11,7 +11,6 @@
 #pragma once
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -44,7 +43,7 @@ class AxisFifo {
 
   // Consumer side.
   bool can_pop() const { return !popped_ && visible_ > 0; }
-  const AxisBeat& front() const { return q_.front(); }  // only when can_pop()
+  const AxisBeat& front() const { return q_[head_]; }  // only when can_pop()
   // Pops into b and returns true; otherwise counts a starve cycle and returns false.
   bool try_pop(AxisBeat& b);
   // The consumer looked for a beat but chose not to take one (counts nothing).
@@ -75,7 +74,9 @@ class AxisFifo {
   std::string name_;
   unsigned width_bytes_;
   unsigned depth_;
-  std::deque<AxisBeat> q_;
+  std::vector<AxisBeat> q_;  // ring of depth_ slots: held beats plus the one pushed this cycle
+  unsigned head_ = 0, size_ = 0;
+  uint64_t full_keep_ = 0;   // TKEEP bits of a full beat
   unsigned count_ = 0;    // beats held (committed), the producer's view
   unsigned visible_ = 0;  // beats the consumer may pop this cycle
   bool pushed_ = false;

@@ -1,0 +1,63 @@
+#!/bin/sh
+# Simulation speed of the runs of the speed table (wall time, simulated cycles per wall second,
+# DDR bytes simulated per wall second). Prints figures only; nothing is asserted.
+#
+#   bench/speed.sh [BUILD_DIR] [RUNS]
+# BUILD_DIR defaults to build (its scenarios/ holds the binaries), RUNS (default 3) runs of each
+# command, the median is printed. Set BENCH_SKIP_REPRODUCE=1 to leave out the reproduce row.
+# Simulated numbers do not depend on the build: compare two builds on the same machine, in turn.
+set -eu
+src=$(cd "$(dirname "$0")/.." && pwd)
+bin=${1:-build}/scenarios
+runs=${2:-3}
+cfg=$src/scenarios/configs
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# JSON value of a flat metric key ("metrics" object of the scenario report).
+metric() { grep -o "\"$2\": [-0-9.e+]*" "$1" | head -1 | sed 's/.*: //'; }
+now() { date +%s.%N; }
+median() { sort -g | awk '{v[NR]=$1} END {print (NR % 2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
+
+# row NAME BINARY ARGS...: RUNS runs, median wall; the report of the last run gives the rest.
+row() {
+  name=$1; shift
+  exe=$bin/$1; shift
+  : > "$tmp/walls"
+  i=0
+  while [ "$i" -lt "$runs" ]; do
+    t0=$(now)
+    "$exe" "$@" --quiet --json "$tmp/r.json" > /dev/null 2>&1
+    t1=$(now)
+    echo "$t1 - $t0" | bc -l >> "$tmp/walls"
+    i=$((i + 1))
+  done
+  wall=$(median < "$tmp/walls")
+  pl=$(metric "$tmp/r.json" sim.pl.active_cycles)
+  sk=$(metric "$tmp/r.json" sim.pl.skipped_cycles)
+  simt=$(metric "$tmp/r.json" sim.sim_time_s)
+  # Bytes through the DDR controller: the read and write bytes of its ports.
+  ddr=$(grep -o '"ports\.ddr\.port[0-9a-z_]*\.\(read\|write\)_bytes": [0-9.e+]*' "$tmp/r.json" |
+        sed 's/.*: //' | awk '{s += $1} END {print s + 0}')
+  awk -v n="$name" -v w="$wall" -v s="$simt" -v pl="${pl:-0}" -v sk="${sk:-0}" -v ddr="$ddr" \
+      'BEGIN {
+    printf "%-34s %8.2f s %10.3f ms %9.2f M %9.2f M %10.1f\n", n, w, s * 1e3, (pl + sk) / w / 1e6,
+           pl / w / 1e6, ddr / w / 1e6 }'
+}
+
+printf "%-34s %10s %13s %11s %11s %10s\n" run wall simulated "PL cyc/s" "stepped/s" "DDR MB/s"
+row "cnn_vgg16 Z7045, one image" cnn_vgg16 --config "$cfg/cnn_vgg16_z7045_tm8_tn8.ini"
+row "cnn_reconf ZU9EG VGG-16" cnn_reconf --config "$cfg/cnn_reconf_vgg16_zu9eg.ini"
+row "stereo PL8 HW, one 640x480 frame" stereo --config "$cfg/stereo_z7045_pl8_hw.ini" --set stereo.frames=1
+row "stereo PL2 SW, 3 frames" stereo --config "$cfg/stereo_z7045_pl2_sw.ini"
+row "iim system, 3 frames" iim --config "$cfg/iim_z7020_65.ini"
+row "ddr_bw 4 HP" ddr_bw --config "$cfg/ddr_bw_4hp.ini"
+if [ "${BENCH_SKIP_REPRODUCE:-0}" != 1 ]; then
+  t0=$(now)
+  "$bin/reproduce" > /dev/null 2>&1 || true
+  t1=$(now)
+  printf "%-34s %8.2f s\n" "reproduce (all rows)" "$(echo "$t1 - $t0" | bc -l)"
+fi
+echo "PL cyc/s: PL-domain cycles simulated (stepped + skipped) per wall second; stepped/s: cycles"
+echo "the PL domain stepped per wall second; DDR MB/s: bytes through the DDR controller per wall s."
+echo "The native int8 reference of the CNN rows: build/scenarios/cnn_bench."
