@@ -27,7 +27,7 @@ row() {
   i=0
   while [ "$i" -lt "$runs" ]; do
     t0=$(now)
-    "$exe" "$@" --quiet --json "$tmp/r.json" > /dev/null 2>&1
+    "$exe" "$@" --quiet --json "$tmp/r.json" > /dev/null 2>&1 || echo "$name: exit code $?" >&2
     t1=$(now)
     echo "$t1 - $t0" | bc -l >> "$tmp/walls"
     i=$((i + 1))
