@@ -106,6 +106,7 @@ uint64_t TlmMasterPort::next_done_cycle() const {
 
 ClockDomain::ClockDomain(sc_core::sc_module_name name, double mhz, unsigned quantum_cycles)
     : sc_module(name), mhz_(mhz), period_(1e6 / mhz, sc_core::SC_PS), quantum_(quantum_cycles) {
+  if (period_.value() != 0) exact_cycles_ = ((1ull << 52) - 1) / period_.value();
   SC_THREAD(run);
 }
 
@@ -148,6 +149,11 @@ sc_time ClockDomain::local_time() const {
   const sc_time now = sc_core::sc_time_stamp();
   const sc_time t = time_of(eng_.cycle());
   return sleeping_ && now > t ? now : t;
+}
+
+uint64_t ClockDomain::current_cycle() const {
+  if (!sleeping_) return eng_.cycle();
+  return std::max(eng_.cycle(), cycle_at(sc_core::sc_time_stamp()));
 }
 
 bool ClockDomain::masters_busy() const {
@@ -203,6 +209,12 @@ void ClockDomain::run() {
     }
     const bool idle = eng_.all_idle() && !tick_once_;
     if (idle && !masters_busy()) {
+      // A core that must act by itself later (a timer's terminal count) wakes the domain then.
+      const uint64_t ev = eng_.next_event();
+      if (ev != kNever) {
+        const sc_time te = time_of(std::max(ev, c));
+        wake_ev_.notify(te > now ? te - now : SC_ZERO_TIME);
+      }
       sleeping_ = true;
       wait(wake_ev_);
       sleeping_ = false;
@@ -227,7 +239,7 @@ void ClockDomain::run() {
       }
     }
     if (idle) {  // every core waits for the bus: jump to the next cycle anything can happen in
-      uint64_t target = next_done;
+      uint64_t target = std::min(next_done, eng_.next_event());
       if (bounded) target = std::min(target, cycle_at(horizon));
       if (target != kNever && target > c) {
         skipped_cycles += target - c;
