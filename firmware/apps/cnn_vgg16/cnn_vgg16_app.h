@@ -299,7 +299,9 @@ inline void cnn_vgg16_app(Hal& hal, const XParams& xp, const AppParams& a, AppRe
     const uint64_t b0 = ddr_bytes();
     LayerResult r;
     r.l = l;
+    hal.phase_begin("CONV " + l.name);
     r.run = sched.run_layer(l, a.buf[i & 1], a.buf[(i + 1) & 1], kaddr[i], kbytes[i]);
+    hal.phase_end();
     r.ddr_bytes = ddr_bytes() - b0;
     res.layers.push_back(r);
     if (a.verify || i + 1 == a.layers.size()) {
@@ -368,8 +370,11 @@ inline void cnn_vgg16_app(Hal& hal, const XParams& xp, const AppParams& a, AppRe
   std::vector<int8_t> yn, yo, yp;
   std::vector<float> pn, po, pp;
   const FcKernel other = a.fc_kernel == FcKernel::kGemv ? FcKernel::kFigure511 : FcKernel::kGemv;
+  hal.phase_begin("FC + softmax (NEON)");
   res.t_fc_neon_s = run_fc(true, a.fc_kernel, yn, pn);
+  hal.phase_begin("FC + softmax (other NEON kernel)");
   res.t_fc_other_s = run_fc(true, other, yo, po);
+  hal.phase_end();
   compare(yo, po, yn, pn);
   if (a.fc_plain) {
     res.t_fc_plain_s = run_fc(false, a.fc_kernel, yp, pp);

@@ -60,6 +60,7 @@ void StereoApp::run_sw(Hal& hal) {
   for (unsigned k = 0; k <= p_.frames; ++k) {
     if (k < p_.frames) {
       p_.progress("frame " + std::to_string(k + 1) + "/" + std::to_string(p_.frames));
+      hal.phase_begin("rectification " + std::to_string(k + 1));
       const uint32_t a = now();
       hal.read_ddr(raw_l(k), raw_lv.data(), n);
       hal.read_ddr(raw_r(k), raw_rv.data(), n);
@@ -73,6 +74,7 @@ void StereoApp::run_sw(Hal& hal) {
       Xil_DCacheFlushRange(static_cast<INTPTR>(rect_r(k)), n);
       r_.t_rect.push_back(timer_s(now() - a));
       // Start the disparity computation of frame k (once frame k-1 has left the PL).
+      hal.phase_begin("wait for the PL (frame " + std::to_string(k) + ")");
       while (out_done_ < k) Xil_WaitForInterrupt();
       disp_start_.push_back(now());
       do_.simple_transfer(static_cast<UINTPTR>(disp(k)), static_cast<uint32_t>(disp_bytes()), DmaDir::kFromDevice);
@@ -82,10 +84,13 @@ void StereoApp::run_sw(Hal& hal) {
     }
     if (k > 0) {
       const unsigned j = k - 1;
+      hal.phase_begin("wait for the disparity map " + std::to_string(k));
       while (out_done_ < k) Xil_WaitForInterrupt();
+      hal.phase_begin("refinement " + std::to_string(k));
       r_.t_disp.push_back(timer_s(out_done_at_[j] - disp_start_[j]));
       const std::vector<uint8_t> ref = refine_on_ps(hal, disp(j), refined(j));
       r_.t_result.push_back(hal.now_s() - r_.t0_s);
+      hal.phase_end();
       if (p_.verify && (j == 0 || j + 1 == p_.frames)) check(hal, j, ref);
     }
   }
