@@ -286,7 +286,8 @@ int64_t Config::get_integer(const std::string& key, int64_t def, int64_t min, in
     v = x;
     if (v < min || v > max) bad(key, *r, accepted);
   }
-  record(key, std::to_string(v), accepted, desc, r != nullptr);
+  // Addresses read back as they are written: 0x hexadecimal.
+  record(key, addr ? hex(v) : std::to_string(v), accepted, desc, r != nullptr);
   return v;
 }
 
@@ -347,7 +348,7 @@ bool Config::get_bool(const std::string& key, bool def, const std::string& desc)
 std::string Config::get_string(const std::string& key, const std::string& def,
                                const std::vector<std::string>& acc, const std::string& desc) {
   std::string accepted;
-  for (size_t i = 0; i < acc.size(); ++i) accepted += (i ? ", " : "") + acc[i];
+  for (size_t i = 0; i < acc.size(); ++i) accepted += (i ? ", " : "") + (acc[i].empty() ? std::string("'' (none)") : acc[i]);
   accepted = acc.empty() ? "any text" : "one of " + accepted;
   std::string v = def;
   const Raw* r = raw(key);
