@@ -37,11 +37,9 @@ std::string hex(uint64_t v) {
 
 const std::vector<std::string> kPorts = {"hp0", "hp1", "hp2", "hp3", "acp"};
 
-unsigned port_index(const std::string& p) {
-  return static_cast<unsigned>(std::find(kPorts.begin(), kPorts.end(), p) - kPorts.begin());
-}
-
-std::string port_title(unsigned i) { return i < 4 ? "S_AXI_HP" + std::to_string(i) : "S_AXI_ACP"; }
+// The port names are validated against kPorts before these are used.
+unsigned port_index(const std::string& p) { return ZynqPs::port_index(p); }
+std::string port_title(unsigned i) { return ZynqPs::port_title(kPorts[i]); }
 
 bool valid_name(const std::string& n, bool dots = false) {
   if (n.empty()) return false;

@@ -132,7 +132,7 @@ void Hal::wait_irq(unsigned f2p) {
   cpu_.wait_what_ = "interrupt IRQ_F2P[" + std::to_string(f2p) + "]";
   const sc_time w0 = sc_core::sc_time_stamp();
   while (!cpu_.irq_f2p[f2p].read()) sc_core::wait(cpu_.irq_ev_);
-  cpu_.tl_slice("firmware", "wait " + cpu_.wait_what_, w0);
+  if (Timeline::active()) cpu_.tl_slice("firmware", "wait " + cpu_.wait_what_, w0);
   cpu_.wait_what_.clear();
   cpu_.main_ = Ps7Cpu::Activity::Running;
   wait_cycles(cpu_.p_.irq_latency_cycles);
@@ -154,7 +154,7 @@ unsigned Hal::wait_irq_any(uint16_t mask) {
   int f;
   const sc_time w0 = sc_core::sc_time_stamp();
   while ((f = high()) < 0) sc_core::wait(cpu_.irq_ev_);
-  cpu_.tl_slice("firmware", "wait " + cpu_.wait_what_, w0);
+  if (Timeline::active()) cpu_.tl_slice("firmware", "wait " + cpu_.wait_what_, w0);
   cpu_.wait_what_.clear();
   cpu_.main_ = Ps7Cpu::Activity::Running;
   wait_cycles(cpu_.p_.irq_latency_cycles);
@@ -307,7 +307,7 @@ void Ps7Cpu::irq_dispatch() {
       const sc_time h0 = sc_core::sc_time_stamp();
       h.fn(h.ref);
       in_handler_ = false;
-      tl_slice("interrupt handlers", "IRQ_F2P[" + std::to_string(f) + "] handler", h0);
+      if (Timeline::active()) tl_slice("interrupt handlers", "IRQ_F2P[" + std::to_string(f) + "] handler", h0);
       g_current = saved;
       ++st.irqs_handled;
       h.served_high = irq_f2p[f].read();
