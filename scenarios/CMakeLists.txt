@@ -23,4 +23,4 @@ endif()
 # The paper reproduction driver: plain C++, runs the scenario binaries as child processes.
 add_executable(reproduce reproduce.cpp common/reproduce_runs.cpp common/reproduce_report.cpp)
 target_link_libraries(reproduce PRIVATE zvp_sim nlohmann_json::nlohmann_json)
-target_compile_definitions(reproduce PRIVATE ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(reproduce PRIVATE ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ZVP_PYTHON3="${ZVP_PYTHON3}")

@@ -20,6 +20,7 @@
 #include "ip/cca_onescan/cca_onescan_model.h"
 #include "platform/sc/elab_checks.h"
 #include "platform/sim/stats.h"
+#include "platform/sc/run_report.h"
 #include "scenarios/common/cca_scenario.h"
 
 namespace {
@@ -137,6 +138,8 @@ void Cca1sScenario::finish() {
   const double fps = 1.0 / period;
   const CcaOneScanCore& core = cca_->core;
   report_rate(F, period, npx, clock_mhz_, "Table 4.3");
+  ip_busy_share(s, p_.cca, double(core.busy_cycles - core.stall_cycles - core.starve_cycles), clock_mhz_,
+                "cycles from START to the trailer neither stalled nor starved");
   const double accel_cycles = double(core.busy_cycles) / F;
   s.value("accel_cycles_per_frame", accel_cycles, "cycles", "START to trailer, mean per frame");
   s.value("accel_Mpps", clock_mhz_ * 1e6 * npx / accel_cycles / 1048576.0, "Mpps",

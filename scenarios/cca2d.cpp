@@ -22,6 +22,7 @@
 #include "ip/cca_2dtable/cca_2dtable_golden.h"
 #include "platform/sc/elab_checks.h"
 #include "platform/sim/stats.h"
+#include "platform/sc/run_report.h"
 #include "scenarios/common/cca_scenario.h"
 
 namespace {
@@ -182,6 +183,8 @@ void Cca2dScenario::finish() {
   const double period = (r_.t_iter_end.back() - r_.t_start.front()) / F;
   const double fps = 1.0 / period;
   report_rate(F, period, npx, clock_mhz_, "Table 4.1");
+  ip_busy_share(s, p_.cca, double(cca_->core.work_cycles), clock_mhz_,
+                "cycles the core labeled, updated, wrote the LUT or scanned, neither stalled nor starved");
   // Phases, per frame and for the last frame as metrics.
   std::ostringstream ph, c4, c5;
   double max_lut_us = 0, max_delay_us = 0, min_slack_us = 1e9, min_frame_fps = 1e12, sum_upd = 0;

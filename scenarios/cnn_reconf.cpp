@@ -200,6 +200,7 @@ class CnnReconfScenario final : public Scenario {
     const cnn_sys::Totals t = cnn_sys::totals(ls);
     cnn_sys::total_stats(s, t, tconv, "CONV layers on the accelerator: sum of programming-to-DONE times", sys_->ps(),
                          mhz, r_.verify_errors);
+    cnn_sys::layers_busy_share(s, a_.inst.cnn, ls, mhz, "T_M T_N K^2");
     const double gops = tconv > 0 ? 2.0 * t.macs / tconv / 1e9 : 0;
     s.value("t_ps_ms", tps * 1e3, "ms", "PS work between layers (3x3/3 pooling, re-packing)");
     s.value("t_total_ms", (tconv + tps) * 1e3, "ms", "CONV + PS work between layers");

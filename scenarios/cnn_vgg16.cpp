@@ -198,9 +198,7 @@ class CnnVgg16 final : public Scenario {
     const double tconv = R.empty() ? 0 : R.back().run.t_end_s - R.front().run.t_start_s;
     const cnn_sys::Totals t = cnn_sys::totals(ls);
     cnn_sys::total_stats(s, t, tconv, "CONV layers: first layer programmed to last DONE", sys_->ps(), mhz, r_.verify_errors);
-    double work = 0;  // cycles at the peak MAC rate
-    for (const auto& x : ls) work += x.macs / x.peak;
-    ip_busy_share(s, "cnn", work, mhz, "layer MACs / (2 K^2 T_M T_N)");
+    cnn_sys::layers_busy_share(s, a_.inst.cnn, ls, mhz, "2 K^2 T_M T_N");
     s.value("gops_thesis_count", tconv > 0 ? thesis_gop_ / tconv : 0, "GOP/s", "report.thesis_gop_per_pass / CONV time");
     s.value("utilisation", t.cycles ? double(t.macs) / (double(t.cycles) * 18.0 * acc_.t_m * acc_.t_n) : 0, "1",
             "CONV MACs / (cycles x 2 x 9 x T_M x T_N)");

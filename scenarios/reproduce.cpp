@@ -4,6 +4,8 @@
 //   reproduce [--only ID,ID,...] [--set KEY=VALUE ...] [--json FILE] [--md FILE] [--jobs N] [--quiet]
 //
 // --set is passed to every scenario run (after the row's own arguments), e.g. --set ddr.model=device.
+// After the table, the bottleneck of every run (what bounded the rows it backs); --out DIR gets
+// reproduce_<system>.png, the paper against the simulated value of each numeric row.
 //
 // The figures are the project's copy in scenarios/paper_targets.csv; scenarios/reproduce.csv
 // says which scenario run and metric reproduce each. Every scenario runs in a child process.
@@ -80,7 +82,8 @@ int main(int argc, char** argv) {
       std::cout << "usage: reproduce [--only ID,ID,...] [--set KEY=VALUE ...] [--json FILE] [--md FILE] "
                    "[--jobs N] [--quiet]\n"
                    "                 [--out DIR] [--golden FILE] [--write-golden FILE]\n"
-                   "  --out DIR            folder of the files the scenarios write (plots, CSV); default\n"
+                   "  --out DIR            folder of the files the scenarios write (plots, CSV) and of\n"
+                   "                       reproduce_<system>.png (paper vs simulated); default\n"
                    "                       reproduce_out in the current directory\n"
                    "  --set KEY=VALUE      passed to every scenario run (repeatable), e.g. ddr.model=device\n"
                    "  --golden FILE        compare every row's simulated value (exactly) and detail\n"
@@ -188,6 +191,8 @@ int main(int argc, char** argv) {
   const std::set<std::string> unused_by = zvp::reproduce::run_all(runs, run_of, {bindir, src, outdir, sets, jobs, quiet});
 
   nlohmann::json rows = nlohmann::json::array();
+  std::vector<size_t> run_order;                // the runs in the order of their first row
+  std::map<size_t, std::vector<std::string>> rows_of_run;
   int failed = 0;
   for (auto& t : targets) {
     if (!only.empty() && !only.count(t["id"])) continue;
@@ -206,7 +211,11 @@ int main(int argc, char** argv) {
       row["basis"] = "not modelled";
     } else {
       auto& h = it->second;
-      Run& r = runs[run_of[h["binary"] + "|" + h["config"] + "|" + h["args"]]];
+      const size_t ri = run_of[h["binary"] + "|" + h["config"] + "|" + h["args"]];
+      Run& r = runs[ri];
+      if (!rows_of_run.count(ri)) run_order.push_back(ri);
+      rows_of_run[ri].push_back(t["id"]);
+      row["bottleneck"] = zvp::reproduce::bottleneck_of(r.report);
       row["basis"] = h["basis"];
       row["config"] = h["config"];
       if (r.status != 0) {
@@ -247,7 +256,18 @@ int main(int argc, char** argv) {
     row["note"] = v != verdict_of.end() ? v->second.at("note") : std::string();
     rows.push_back(row);
   }
-  const std::string md = zvp::reproduce::print_table(rows, sets, unused_by);
+  // What bounded each run: its report's bottleneck summary.
+  nlohmann::json run_list = nlohmann::json::array();
+  for (size_t ri : run_order) {
+    const Run& r = runs[ri];
+    run_list.push_back({{"binary", r.binary},
+                        {"config", r.config},
+                        {"args", r.args},
+                        {"rows", rows_of_run[ri]},
+                        {"bottleneck", r.status == 0 ? zvp::reproduce::bottleneck_of(r.report) : nlohmann::json()}});
+  }
+  std::string md = zvp::reproduce::print_table(rows, sets, unused_by);
+  md += zvp::reproduce::print_bottlenecks(run_list);
   if (!golden_out.empty() && !zvp::reproduce::write_golden(rows, golden_out)) return 1;
   if (!golden_in.empty()) {
     const int diffs = zvp::reproduce::check_golden(rows, golden_in, quiet);
@@ -262,8 +282,13 @@ int main(int argc, char** argv) {
       write_failed = 1;
     }
   };
-  write_out("--json", json_out, nlohmann::json{{"rows", rows}}.dump(2) + "\n");
+  const std::string report = nlohmann::json{{"rows", rows}, {"runs", run_list}}.dump(2) + "\n";
+  write_out("--json", json_out, report);
   write_out("--md", md_out, md);
+  // The paper against the simulated values, one PNG per system, in the output folder.
+  const std::string rows_json = tmp + "/rows.json";
+  write_out("(rows for the plots)", rows_json, report);
+  if (!write_failed && !zvp::reproduce::plot_rows(rows_json, outdir, quiet)) write_failed = 1;
   if (!quiet) std::fprintf(stderr, "reproduce: files written by the scenarios are in %s\n", outdir.c_str());
   std::string rm = "rm -rf '" + tmp + "'";
   if (std::system(rm.c_str()) != 0) {

@@ -19,6 +19,7 @@
 #include "ip/video/video_image.h"
 #include "platform/design/builder.h"
 #include "platform/sc/elab_checks.h"
+#include "platform/sc/run_report.h"
 #include "platform/sc/scenario.h"
 
 namespace {
@@ -228,6 +229,10 @@ void VdmaFrames::finish() {
   st.value("frame_latency_ms_mean", lat.empty() ? 0 : lsum / lat.size() * 1e3, "ms",
            cam_ ? "camera start of frame to S2MM interrupt" : "S2MM interrupt interval");
   st.value("frame_latency_ms_max", lmax * 1e3, "ms", "largest per-frame latency");
+  // A camera sends at its pixel clock and cannot be stalled: its frame timing paces the system.
+  if (cam_)
+    ip_busy_share(st, cam_name_, double(cam_->core.timing_clocks), sys_->clock_mhz(sys_->clock_of(cam_name_)),
+                  "pixel clocks of the camera's frame timing (active area and blanking)");
   if (r_.s2mm_timer.size() > 1) {
     const double per =
         double(uint32_t(r_.s2mm_timer.back() - r_.s2mm_timer.front())) / double(r_.s2mm_timer.size() - 1);

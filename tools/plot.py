@@ -7,13 +7,17 @@
       others fixed at each row's value). Default metrics: the fps, t_*_ms and *gbps columns
       that vary across the points, top-level ones first (at most four).
   tools/plot.py series FILE.csv [--out DIR]
-      a run's time series (--plot DIR writes <scenario>_series.csv): bandwidth per port (GB/s)
-      and DRAM utilisation over simulated time.
+      a run's time series (--plot DIR writes <scenario>_series.csv): bandwidth per port (GB/s),
+      DRAM utilisation and every stream FIFO's highest occupancy per interval over simulated time.
   tools/plot.py series REPORT.json [--out DIR]
       the same from the `time_series` section of a --json report.
+  tools/plot.py reproduce ROWS.json [--out DIR]
+      the rows of `reproduce --json`: per system (stereo, iim, cca, cnn), the paper and the
+      simulated value of every numeric row as a pair of bars, scaled to the paper value (100 %),
+      labelled with both values, the error and what bounded the row's run.
 
-Writes DIR/<input name>_<metric>.png (sweep) or DIR/<input name>.png (series) and prints the
-paths. Exit code 2 on bad input (a missing file, an unknown key or metric).
+Writes DIR/<input name>_<metric>.png (sweep), DIR/<input name>.png (series) or
+DIR/reproduce_<system>.png (reproduce) and prints the paths. Exit code 2 on bad input (a missing file, an unknown key or metric).
 """
 import argparse
 import csv
@@ -132,6 +136,8 @@ def series_from_json(path):
             cols["ports.ddr.utilisation"] = s["utilisation"]
         else:
             cols[name[: -len("_bytes")] + "_gbps"] = s["gbps"]
+    for name, s in ts.get("fifo_occupancy", {}).items():
+        cols[name + "_max"] = s["max_per_interval"]
     return t, cols
 
 
@@ -148,17 +154,19 @@ def plot_series(args):
     t, cols = series_from_json(args.file) if args.file.endswith(".json") else series_from_csv(args.file)
     plt = need_matplotlib()
     util = {k: v for k, v in cols.items() if k.endswith("utilisation")}
-    bw = {k: v for k, v in cols.items() if k not in util and not k.startswith("ports.ddr.")}
+    fifo = {k: v for k, v in cols.items() if k.endswith(".occupancy_max")}
+    bw = {k: v for k, v in cols.items() if k not in util and k not in fifo and not k.startswith("ports.ddr.")}
     ddr_ports = {k: v for k, v in cols.items() if k not in util and k.startswith("ports.ddr.")}
     panels = [p for p in (("PS slave ports (GB/s)", bw), ("DDR controller ports (GB/s)", ddr_ports),
-                          ("DRAM utilisation", util)) if p[1]]
+                          ("DRAM utilisation", util), ("FIFO occupancy\n(beats, max per interval)", fifo)) if p[1]]
     if not panels:
         fail("%s: no series" % args.file)
     fig, axes = plt.subplots(len(panels), 1, figsize=(7.5, 2.6 * len(panels)), sharex=True, squeeze=False)
     t_ms = [x / 1e3 for x in t]
     for ax, (title, series) in zip(axes[:, 0], panels):
         for name, v in series.items():
-            ax.step(t_ms, v, where="pre", label=name.replace("ports.", ""))
+            ax.step(t_ms, v, where="pre",
+                    label=name.replace("ports.", "").replace("streams.", "").replace(".occupancy_max", ""))
         ax.set_ylabel(title)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize="x-small", ncol=2)
@@ -171,9 +179,77 @@ def plot_series(args):
     return [path]
 
 
+def fmt(v):
+    return "%.4g" % v
+
+
+def bound_by(b):
+    """A short name of what bounded a run (its report's bottleneck)."""
+    if not isinstance(b, dict):
+        return ""
+    if b.get("kind") == "latency":
+        return "latency-bound"
+    res = b.get("resource") or b.get("kind") or ""
+    for p in ("ports.", "ips."):
+        if res.startswith(p):
+            res = res[len(p):]
+    share = num(b.get("busy_share"))
+    return "%s %.0f %%" % (res, 100 * share) if share is not None else res
+
+
+def plot_reproduce(args):
+    try:
+        with open(args.file) as f:
+            rows = json.load(f).get("rows")
+    except (OSError, ValueError, AttributeError) as e:
+        fail("%s: %s" % (args.file, e))
+    if not isinstance(rows, list):
+        fail("%s: no 'rows' list (the output of reproduce --json)" % args.file)
+    systems = {}
+    for r in rows:
+        p, s = num(r.get("paper")), num(r.get("simulated"))
+        if p is None or s is None or p == 0:
+            continue  # a row without two numbers (a detail, a range) has no bar
+        systems.setdefault(str(r.get("system", "?")).split("-")[0], []).append((r, p, s))
+    if not systems:
+        fail("%s: no row with a numeric paper and simulated value" % args.file)
+    plt = need_matplotlib()
+    out = []
+    for system, rs in systems.items():
+        fig, ax = plt.subplots(figsize=(max(6.4, 1.25 * len(rs) + 2), 4.8))
+        xs = range(len(rs))
+        sim_pct = [100.0 * s / p for _, p, s in rs]
+        ax.bar([x - 0.2 for x in xs], [100.0] * len(rs), width=0.4, label="paper", color="#9e9e9e")
+        ax.bar([x + 0.2 for x in xs], sim_pct, width=0.4, label="simulated", color="#1f77b4")
+        top = max([100.0] + sim_pct)
+        for x, (r, p, s), sp in zip(xs, rs, sim_pct):
+            err = num(r.get("error_pct"))
+            ax.text(x - 0.2, 101, fmt(p), ha="center", va="bottom", fontsize="x-small", rotation=90)
+            ax.text(x + 0.2, sp + 1, "%s (%+.1f %%)" % (fmt(s), err if err is not None else 100.0 * (s - p) / p),
+                    ha="center", va="bottom", fontsize="x-small", rotation=90)
+        labels = []
+        for r, _, _ in rs:
+            labels.append("%s\n%s\n[%s]\n%s" % (r.get("id", "?"), r.get("metric", ""), r.get("unit", ""),
+                                                bound_by(r.get("bottleneck"))))
+        ax.set_xticks(list(xs))
+        ax.set_xticklabels(labels, fontsize="x-small")
+        ax.set_ylabel("% of the paper value")
+        ax.set_ylim(0, top * 1.45)
+        ax.axhline(100, color="black", linewidth=0.6)
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(fontsize="small", loc="upper right")
+        ax.set_title("%s: paper vs simulated (bar labels: value, error)" % system)
+        fig.tight_layout()
+        path = os.path.join(args.out, "reproduce_%s.png" % system)
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        out.append(path)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("kind", choices=["sweep", "series"])
+    ap.add_argument("kind", choices=["sweep", "series", "reproduce"])
     ap.add_argument("file")
     ap.add_argument("--key", action="append", help="swept key for the x axis (first), then the grouping key")
     ap.add_argument("--metric", action="append", help="metric column to plot (repeatable)")
@@ -181,7 +257,7 @@ def main():
     args = ap.parse_args()
     if not os.path.isdir(args.out):
         fail("--out '%s': not a folder" % args.out)
-    for p in (plot_sweep if args.kind == "sweep" else plot_series)(args):
+    for p in {"sweep": plot_sweep, "series": plot_series, "reproduce": plot_reproduce}[args.kind](args):
         print(p)
 
 

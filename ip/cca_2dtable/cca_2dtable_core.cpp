@@ -482,12 +482,15 @@ void Cca2dTableCore::tick(uint64_t /*cycle*/) {
         table_.write(sig_);
         feat_.pixel(sig_);
       }
+      const uint64_t waits = pl_.stall_cycles + pl_.starve_cycles;
       sig_ = pl_.tick(s_axis_, m_axis_);
+      if (pl_.stall_cycles + pl_.starve_cycles == waits) ++work_cycles;
       if (last) end_labeling();
       break;
     }
     case Phase::Update:
       ++update_cycles;
+      ++work_cycles;
       if (table_.update_step()) {
         table_.start_lut_write();
         phase_ = Phase::LutWrite;
@@ -501,6 +504,7 @@ void Cca2dTableCore::tick(uint64_t /*cycle*/) {
       }
       lut_valid_ = false;
       ++lut_cycles;
+      ++work_cycles;
       if (table_.lut_write_step()) {
         lut_valid_ = true;
         objects = table_.objects();
@@ -515,6 +519,7 @@ void Cca2dTableCore::tick(uint64_t /*cycle*/) {
       break;
     case Phase::Scan:
       ++scan_cycles;
+      ++work_cycles;
       if (feat_.scan_step(table_, static_cast<unsigned>(labels_used))) finish_frame();
       break;
   }
@@ -547,6 +552,8 @@ void Cca2dTableCore::register_stats(StatsRegistry& reg, const std::string& p) co
   reg.counter(p + ".overflows", &overflows, "pixels",
               "last frame: new labels refused because all N_L were in use");
   reg.counter(p + ".busy_cycles", &busy_cycles, "cycles", "all frames: cycles not idle");
+  reg.counter(p + ".work_cycles", &work_cycles, "cycles",
+              "all frames: busy cycles neither stalled, starved nor waiting for the Slice");
   reg.counter(p + ".overflow_frames", &overflow_frames, "frames", "frames with label overflow");
   reg.counter(p + ".frame_errors", &frame_errors, "beats", "TLAST on the wrong pixel");
   reg.counter(p + ".bad_pixels", &bad_pixels, "pixels", "input values other than 0 and 1");

@@ -226,6 +226,7 @@ class Cca2dTableCore final : public Tickable {
   // Cumulative.
   uint64_t frames = 0;
   uint64_t busy_cycles = 0;
+  uint64_t work_cycles = 0;  // busy cycles neither stalled, starved nor waiting for the Slice
   uint64_t overflow_frames = 0;
   uint64_t frame_errors = 0;
   uint64_t bad_pixels = 0;

@@ -51,6 +51,7 @@ uint16_t CameraCore::pixel(unsigned f, unsigned x, unsigned y) const {
 
 void CameraCore::tick(uint64_t cycle) {
   if (cfg_.frames && frames_sent >= cfg_.frames) return;
+  ++timing_clocks;
   const unsigned line_clocks = cfg_.width + cfg_.h_blank;
   if (y_ < cfg_.height && x_ < cfg_.width) {
     if (x_ == 0 && y_ == 0) {
@@ -88,6 +89,7 @@ void CameraCore::register_stats(StatsRegistry& reg, const std::string& p) const 
   reg.counter(p + ".pixels_sent", &pixels_sent, "pixels", "pixels taken by the stream");
   reg.counter(p + ".pixels_lost", &pixels_lost, "pixels", "pixels lost to a full stream");
   reg.counter(p + ".frames_damaged", &frames_damaged, "frames", "frames with a lost pixel");
+  reg.counter(p + ".timing_clocks", &timing_clocks, "cycles", "pixel clocks spent in frames (active and blanking)");
 }
 
 void VideoOutConfig::validate() const {

@@ -39,6 +39,7 @@ class CameraCore final : public Tickable {
   uint16_t pixel(unsigned f, unsigned x, unsigned y) const;
 
   uint64_t frames_sent = 0, pixels_sent = 0, pixels_lost = 0, frames_damaged = 0;
+  uint64_t timing_clocks = 0;  // pixel clocks spent in frames (active area and blanking)
   std::vector<uint64_t> sof_cycles;  // cycle of the first pixel of each frame
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 

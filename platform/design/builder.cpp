@@ -357,6 +357,9 @@ void System::elaborate(Config& c) {
     });
     I.block->build(b);
   }
+  // Every stream's occupancy in the report's time series.
+  for (auto& st : streams_)
+    series_stream(domain(insts_[index_[st->to]]->clock), *st->out, st->conv, st->name);
   // The timeline's view of the IPs' state machines and of the streams.
   if (Timeline::active()) {
     for (auto& in : insts_)

@@ -24,6 +24,7 @@ class AxisCdc::SrcSide final : public Tickable {
     const sc_time vis = t + c_.src_.period() + c_.dst_delay_;
     c_.q_.push_back(Item{b, vis});
     ++c_.pushed_;
+    if (c_.watch_) c_.watch_(static_cast<unsigned>(c_.q_.size()), t);
     c_.dst_.wake_at(vis);
   }
   bool idle() const override { return true; }  // its input FIFO keeps the domain awake
@@ -41,6 +42,7 @@ class AxisCdc::DstSide final : public Tickable {
     if (c_.q_.front().visible > t || !c_.out_->can_push()) return;
     c_.out_->try_push(c_.q_.front().b);
     c_.q_.pop_front();
+    if (c_.watch_) c_.watch_(static_cast<unsigned>(c_.q_.size()), t);
     c_.pops_.push_back(t + c_.dst_.period() + c_.src_delay_);
     ++c_.beats;
     c_.src_.wake_at(c_.pops_.back());

@@ -10,6 +10,7 @@
 // it is full.
 #pragma once
 #include <deque>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -30,6 +31,9 @@ class AxisCdc {
   unsigned depth() const { return depth_; }
 
   uint64_t beats = 0, full_cycles = 0;
+  // Called whenever a beat enters or leaves the asynchronous FIFO, with its occupancy and the
+  // time of the edge (the report's time series). It must not change the simulation.
+  void set_level_watch(std::function<void(unsigned, const sc_core::sc_time&)> f) { watch_ = std::move(f); }
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 
  private:
@@ -52,6 +56,7 @@ class AxisCdc {
   std::deque<sc_core::sc_time> pops_;   // when the destination freed slots
   uint64_t pushed_ = 0, freed_seen_ = 0;
   std::unique_ptr<Tickable> src_side_, dst_side_;
+  std::function<void(unsigned, const sc_core::sc_time&)> watch_;
 };
 
 }  // namespace zvp

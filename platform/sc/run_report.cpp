@@ -65,10 +65,22 @@ nlohmann::json time_series_json(double end_s) {
     series[s.e.name] = x;
   }
   j["series"] = series;
+  // Levels: every stream FIFO's highest occupancy in each interval.
+  nlohmann::json levels = nlohmann::json::object();
+  for (size_t k = 0; k < ts->gauges().size(); ++k) {
+    const auto& g = ts->gauges()[k];
+    levels[g.name] = {{"unit", "beats"},
+                      {"depth", g.limit},
+                      {"description", "highest FIFO occupancy in each interval (at most depth)"},
+                      {"max_per_interval", ts->gauge_max(k)}};
+  }
+  j["fifo_occupancy"] = levels;
   j["description"] =
       "per_interval: the counter's increase in each interval ending at t_end_us (the last one "
       "ends with the run); gbps: GB/s in the interval; utilisation: share of the interval the "
-      "DRAM data bus was busy (a burst counts when the arbiter starts it)";
+      "DRAM data bus was busy (a burst counts when the arbiter starts it); fifo_occupancy: the "
+      "highest occupancy of each stream's FIFO in the interval, in beats (the consumer side's "
+      "FIFO, or a clock converter's asynchronous FIFO)";
   TimeSeries::stop();
   return j;
 }
@@ -85,6 +97,11 @@ std::string time_series_csv(const nlohmann::json& ts) {
     cols.emplace_back(name, &s.value()[busy ? "utilisation" : "gbps"]);
     os << "," << name;
   }
+  if (ts.contains("fifo_occupancy"))
+    for (auto& s : ts["fifo_occupancy"].items()) {
+      cols.emplace_back(s.key() + "_max", &s.value()["max_per_interval"]);
+      os << "," << s.key() << "_max";
+    }
   os << "\n" << std::setprecision(9);
   const auto& t = ts["t_end_us"];
   for (size_t i = 0; i < t.size(); ++i) {
@@ -166,6 +183,7 @@ BottleneckSummary bottleneck_summary(const StatsRegistry& stats) {
     j["resource"] = nullptr;
     j["kind"] = "unknown";
     t << "bottleneck: no resource reports a busy share";
+    j["summary"] = "no resource reports a busy share";
     return {j, t.str()};
   }
   const Cand& top = cands.front();
@@ -201,6 +219,7 @@ BottleneckSummary bottleneck_summary(const StatsRegistry& stats) {
       << pct(top.util) << "); largest wait: " << big->name;
   }
   if (evs.tellp() > 0) t << "; " << evs.str();
+  j["summary"] = t.str().substr(std::string("bottleneck: ").size());
   t << "\n  next:";
   for (size_t i = 1; i < cands.size() && i < 4; ++i)
     t << (i > 1 ? "," : "") << " " << cands[i].resource << " " << pct(cands[i].util);

@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <memory>
 
+#include "platform/sc/axis_cdc.h"
 #include "platform/sc/clock_domain.h"
 #include "platform/sc/vcd_writer.h"
 #include "platform/sim/axis.h"
+#include "platform/sim/time_series.h"
 #include "platform/sim/timeline.h"
 
 namespace zvp {
@@ -122,6 +124,32 @@ void vcd_stream(ClockDomain& dst, VcdWriter& w, AxisFifo& out, const std::string
         w.set(ids[k], now, v[k]);
       }
   });
+}
+
+void series_stream(ClockDomain& dst, AxisFifo& out, AxisCdc* conv, const std::string& name) {
+  struct Level {
+    uint64_t generation = 0;  // of the time series the gauge belongs to
+    size_t id = 0;
+    unsigned last = 0;
+  };
+  auto lv = std::make_shared<Level>();
+  const std::string gname = "streams." + name + ".occupancy";
+  const double depth = conv ? conv->depth() : out.depth();
+  auto report = [lv, gname, depth](unsigned v, double t_s) {
+    TimeSeries* ts = TimeSeries::active();
+    if (ts) {
+      if (lv->generation != TimeSeries::generation()) {
+        lv->id = ts->add_gauge(gname, lv->last, depth);
+        lv->generation = TimeSeries::generation();
+      }
+      ts->gauge(lv->id, t_s, v);
+    }
+    lv->last = v;
+  };
+  if (conv)
+    conv->set_level_watch([report](unsigned v, const sc_core::sc_time& t) { report(v, t.to_seconds()); });
+  else
+    out.set_level_watch([report, &dst](unsigned v) { report(v, dst.time_of(dst.engine().cycle()).to_seconds()); });
 }
 
 }  // namespace zvp

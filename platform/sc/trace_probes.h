@@ -15,6 +15,7 @@
 
 namespace zvp {
 
+class AxisCdc;
 class AxisFifo;
 class ClockDomain;
 class VcdWriter;
@@ -54,5 +55,10 @@ void vcd_state(ClockDomain& d, VcdWriter& w, const std::string& instance, const 
 void timeline_stream(ClockDomain& src, AxisFifo& in, ClockDomain& dst, AxisFifo& out, const std::string& name);
 // The consumer side's handshake and occupancy.
 void vcd_stream(ClockDomain& dst, VcdWriter& w, AxisFifo& out, const std::string& name);
+// The stream's FIFO occupancy in the report's time series (`streams.<name>.occupancy`, the
+// highest occupancy in every interval) while one samples: the FIFO `out` of the consumer's
+// domain `dst`, or the clock converter `conv`'s asynchronous FIFO when there is one. Registered
+// at elaboration; a stream whose occupancy never changes while the series samples has none.
+void series_stream(ClockDomain& dst, AxisFifo& out, AxisCdc* conv, const std::string& name);
 
 }  // namespace zvp

@@ -65,6 +65,7 @@ void AxisFifo::commit() {
     tlast_ = q_[head_].last;
     tuser_ = q_[head_].user;
   }
+  if (watch_ && pushed_ != popped_) watch_(count_);
   pushed_ = popped_ = stalled_ = starved_ = pop_wanted_ = false;
 }
 

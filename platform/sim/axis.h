@@ -11,6 +11,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -74,7 +75,12 @@ class AxisFifo {
 
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 
+  // Called at the end of every cycle in which the occupancy changed, with the new occupancy
+  // (the report's time series). It must not change the simulation.
+  void set_level_watch(std::function<void(unsigned)> f) { watch_ = std::move(f); }
+
  private:
+  std::function<void(unsigned)> watch_;
   std::string name_;
   unsigned width_bytes_;
   unsigned depth_;

@@ -7,6 +7,12 @@
 // closes the last, partial interval, so the intervals add up to the totals. When the number
 // of intervals would exceed the limit, every second boundary is dropped and the interval
 // doubles.
+//
+// A gauge is a level rather than a counter (a stream FIFO's occupancy): its model reports each
+// change with the simulated time it happened at, and the series is the highest level in every
+// interval (the level carried in from the previous interval counts). Reports may come in any
+// time order (clock domains run ahead of each other); they are kept per interval of the same
+// grid and merged when it coarsens.
 #pragma once
 #include <cstddef>
 #include <string>
@@ -30,6 +36,24 @@ class TimeSeries {
   }
   // Closes the last interval at the end of the run.
   void close(double end_s);
+  // Increases with every start(): a model keeps its gauge's index for one generation.
+  static uint64_t generation() { return generation_; }
+  // A gauge named `name` at level `initial`, with levels in [0, limit]; returns its index.
+  size_t add_gauge(const std::string& name, double initial, double limit);
+  // Gauge k is at level v from t_s (seconds of simulated time) on.
+  void gauge(size_t k, double t_s, double v);
+  struct Gauge {
+    std::string name;
+    double initial = 0, limit = 0;
+    struct Cell {
+      bool seen = false;
+      double max = 0, last = 0, last_t = 0;
+    };
+    std::vector<Cell> cells;  // per interval of the current grid
+  };
+  const std::vector<Gauge>& gauges() const { return g_; }
+  // The highest level of gauge k in every interval of t_end().
+  std::vector<double> gauge_max(size_t k) const;
 
   double interval_s() const { return interval_s_; }
   // End time of every interval (the last one is the end of the run).
@@ -49,6 +73,8 @@ class TimeSeries {
   void sample(double now_s);
   void record(double t, bool last);
   static TimeSeries* active_;
+  static uint64_t generation_;
+  std::vector<Gauge> g_;
   double interval_s_ = 0, next_s_ = 0;
   size_t max_ = 0;
   std::vector<double> t_;

@@ -15,6 +15,7 @@
 #include "firmware/cnn/cnn_net.h"
 #include "platform/design/builder.h"
 #include "platform/sc/elab_checks.h"
+#include "platform/sc/run_report.h"
 #include "platform/sim/bram.h"
 #include "platform/sc/scenario.h"
 #include "platform/sim/stats.h"
@@ -145,6 +146,15 @@ inline Totals totals(const std::vector<Layer>& v) {
     t.peak_gbps = std::max(t.peak_gbps, r.gbps());
   }
   return t;
+}
+
+// ips.<ip>.busy_share: the layers' cycles at the accelerator's peak MAC rate (`peak` of each
+// layer) over the run.
+inline void layers_busy_share(StatsRegistry& s, const std::string& ip, const std::vector<Layer>& v, double mhz,
+                              const std::string& peak_desc) {
+  double work = 0;
+  for (const Layer& r : v) work += r.macs / r.peak;
+  ip_busy_share(s, ip, work, mhz, "layer MACs / (" + peak_desc + ")");
 }
 
 // The totals both systems report, over CONV time tconv_s.

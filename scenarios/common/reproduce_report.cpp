@@ -2,6 +2,7 @@
 #include "scenarios/common/reproduce_report.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -67,6 +68,51 @@ std::string print_table(const nlohmann::json& rows, const std::vector<std::strin
        << " | " << r["note"].get<std::string>() << " |\n";
   }
   return md.str();
+}
+
+nlohmann::json bottleneck_of(const nlohmann::json& report) {
+  if (!report.is_object() || !report.contains("bottleneck")) return nullptr;
+  const auto& b = report["bottleneck"];
+  nlohmann::json o = nlohmann::json::object();
+  for (const char* k : {"kind", "resource", "busy_share", "summary"})
+    if (b.contains(k)) o[k] = b[k];
+  return o;
+}
+
+std::string print_bottlenecks(const nlohmann::json& runs) {
+  std::ostringstream md;
+  md << "\n| rows | run | bottleneck |\n|---|---|---|\n";
+  std::printf("\nbottleneck of each run:\n");
+  for (const auto& r : runs) {
+    std::string ids;
+    for (const auto& id : r["rows"]) ids += (ids.empty() ? "" : " ") + id.get<std::string>();
+    std::string run = r["binary"].get<std::string>();
+    if (!r["config"].get<std::string>().empty()) run += " " + r["config"].get<std::string>();
+    if (!r["args"].get<std::string>().empty()) run += " " + r["args"].get<std::string>();
+    const std::string what = r["bottleneck"].is_object() ? r["bottleneck"].value("summary", std::string("-"))
+                                                         : std::string("- (the run failed)");
+    std::printf("  %-16s %s\n    %s\n", ids.c_str(), run.c_str(), what.c_str());
+    md << "| " << ids << " | " << run << " | " << what << " |\n";
+  }
+  return md.str();
+}
+
+bool plot_rows(const std::string& rows_json, const std::string& dir, bool quiet) {
+  const std::string py = ZVP_PYTHON3;
+  if (std::system((py + " -c 'import matplotlib' >/dev/null 2>&1").c_str()) != 0) {
+    std::fprintf(stderr, "reproduce: warning: no paper-vs-simulated plots (python3 with matplotlib, Debian package "
+                         "python3-matplotlib, is not installed)\n");
+    return true;
+  }
+  const std::string cmd = py + " '" + std::string(ZVP_SOURCE_DIR) + "/tools/plot.py' reproduce '" + rows_json +
+                          "' --out '" + dir + "'" + (quiet ? " >/dev/null" : " >&2");
+  std::fflush(stdout);
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::fprintf(stderr, "reproduce: tools/plot.py reproduce failed (status %d); the table is complete\n", rc);
+    return false;
+  }
+  return true;
 }
 
 bool write_golden(const nlohmann::json& rows, const std::string& golden_out) {

@@ -16,6 +16,18 @@ namespace reproduce {
 std::string print_table(const nlohmann::json& rows, const std::vector<std::string>& sets,
                         const std::set<std::string>& unused_by);
 
+// The bottleneck of a run's report (kind, resource, busy_share, summary), or null.
+nlohmann::json bottleneck_of(const nlohmann::json& report);
+
+// Prints what bounded each run (`runs`: binary, config, args, rows, bottleneck) and returns it
+// as Markdown.
+std::string print_bottlenecks(const nlohmann::json& runs);
+
+// Draws reproduce_<system>.png (paper vs simulated per row) into `dir` from the rows written to
+// `rows_json` with tools/plot.py. Without python3 and matplotlib it prints one warning and
+// draws nothing. False (and a message) when the plot failed.
+bool plot_rows(const std::string& rows_json, const std::string& dir, bool quiet);
+
 // Writes the rows' simulated values and details to `path`; false (and a message) on failure.
 bool write_golden(const nlohmann::json& rows, const std::string& path);
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -154,6 +155,50 @@ TEST(RunReport, TimeSeriesSumToTheTotals) {
   }
 }
 
+// Every stream FIFO whose occupancy moved has a series of its highest occupancy per interval,
+// within [0, depth], whose largest value is the stream's max_occupancy.
+TEST(RunReport, FifoOccupancySeriesStayWithinTheDepth) {
+  const auto j = sc.run_json("iim", kIim, "fifo");
+  const auto& ts = j["time_series"];
+  ASSERT_TRUE(ts.contains("fifo_occupancy")) << ts.dump().substr(0, 400);
+  const auto& f = ts["fifo_occupancy"];
+  ASSERT_GE(f.size(), 4u) << f.dump().substr(0, 400);
+  int compared = 0;
+  for (const auto& s : f.items()) {
+    const std::string& n = s.key();
+    SCOPED_TRACE(n);
+    ASSERT_TRUE(n.rfind("streams.", 0) == 0 && ends_with(n, ".occupancy"));
+    const double depth = s.value()["depth"].get<double>();
+    ASSERT_GE(depth, 1);
+    const auto& v = s.value()["max_per_interval"];
+    ASSERT_EQ(v.size(), ts["t_end_us"].size());
+    double top = 0;
+    for (const auto& x : v) {
+      EXPECT_GE(x.get<double>(), 0);
+      EXPECT_LE(x.get<double>(), depth);
+      top = std::max(top, x.get<double>());
+    }
+    EXPECT_GT(top, 0);
+    const std::string m = n.substr(0, n.size() - std::string("occupancy").size()) + "max_occupancy";
+    if (j["metrics"].contains(m)) {
+      EXPECT_EQ(top, metric(j, m));
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 1);
+  // Streams through clock converters too (the camera and display clocks of vdma_frames).
+  const auto v = sc.run_json("vdma_frames", every_scenario()[2].args, "fifo_cdc");
+  int cdc = 0;
+  for (const auto& s : v["time_series"]["fifo_occupancy"].items()) {
+    for (const auto& x : s.value()["max_per_interval"]) {
+      EXPECT_GE(x.get<double>(), 0) << s.key();
+      EXPECT_LE(x.get<double>(), s.value()["depth"].get<double>()) << s.key();
+    }
+    ++cdc;
+  }
+  EXPECT_GE(cdc, 2);
+}
+
 TEST(RunReport, ASmallerSampleIntervalGivesMoreSamplesAndTheSameNumbers) {
   const auto a = sc.run_json("dma_loopback", kLoop, "s_a");
   const auto b = sc.run_json("dma_loopback", kLoop + " --set report.sample_us=0.2", "s_b");
@@ -209,6 +254,20 @@ TEST(RunReport, StereoSwIsPsBoundAndHwIsCoreBound) {
   EXPECT_LT(metric(hw, "ips.cpu.busy_share"), 0.5);
 }
 
+// The labeling systems report their core's busy share: the 2D-table CCA at full frame rate is
+// bounded by its core; with the DRAM clocked at 100 MHz by the DDR.
+TEST(RunReport, Cca2dIsCoreBoundAndDdrBoundWhenTheDramIsSlow) {
+  const std::string cfg = "--config " + kCfg + "cca2d_z7045_225_nl64.ini --set app.frames=2";
+  const auto j = sc.run_json("cca2d", cfg, "bn_cca");
+  EXPECT_EQ(j["bottleneck"]["kind"], "IP compute") << j["bottleneck"].dump(1);
+  EXPECT_EQ(j["bottleneck"]["resource"], "ips.cca") << j["bottleneck"].dump(1);
+  EXPECT_GT(metric(j, "ips.cca.busy_share"), 0.5);
+  EXPECT_LE(metric(j, "ips.cca.busy_share"), 1.0);
+  const auto d = sc.run_json("cca2d", cfg + " --set ddr.clock_mhz=100", "bn_cca_ddr");
+  EXPECT_NE(d["bottleneck"]["kind"], "IP compute") << d["bottleneck"].dump(1);
+  EXPECT_LT(metric(d, "ips.cca.busy_share"), metric(j, "ips.cca.busy_share"));
+}
+
 // Per-frame and per-layer records agree with the flat metrics.
 TEST(RunReport, FrameAndLayerRecords) {
   const auto i = sc.run_json("iim", kIim + " --set run.frames=3", "rec_iim");
@@ -255,6 +314,45 @@ TEST(RunReport, PlotDrawsTheTimeSeriesAndASweep) {
                   "/fifo.csv --metric nosuch --out " + dir);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("nosuch"), std::string::npos) << r.out;
+}
+
+bool is_png(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char m[8] = {};
+  in.read(m, 8);
+  return in && std::string(m, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
+}
+
+// reproduce names what bounded each run (table, --json, --md) and draws the paper against the
+// simulated values of each system into its --out folder.
+TEST(RunReport, ReproduceNamesEachRunsBottleneckAndPlotsPaperVsSimulated) {
+  const std::string dir = sc.tmp("reproduce_plots");
+  run_command("rm -rf '" + dir + "'");
+  const std::string json = sc.tmp("reproduce_bn.json"), md = sc.tmp("reproduce_bn.md");
+  const Result r = sc.run("reproduce", "--only I1,I2 --quiet --jobs 2 --out " + dir + " --json " + json + " --md " + md);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("bottleneck of each run:"), std::string::npos) << r.out;
+  std::ifstream in(json);
+  nlohmann::json j;
+  in >> j;
+  ASSERT_EQ(j["runs"].size(), 2u) << j.dump(1);
+  for (const auto& run : j["runs"]) {
+    ASSERT_TRUE(run["bottleneck"].is_object()) << run.dump(1);
+    EXPECT_FALSE(run["bottleneck"]["summary"].get<std::string>().empty());
+    // The summary shown is the one of the run's own report.
+    EXPECT_NE(r.out.find(run["bottleneck"]["summary"].get<std::string>()), std::string::npos) << r.out;
+  }
+  // The 65 MHz system (I2) is bounded by the integral-image core, as its own report says.
+  for (const auto& row : j["rows"])
+    if (row["id"] == "I2") {
+      EXPECT_EQ(row["bottleneck"]["kind"], "IP compute") << row.dump(1);
+    }
+  std::ifstream mdf(md);
+  const std::string mds((std::istreambuf_iterator<char>(mdf)), std::istreambuf_iterator<char>());
+  EXPECT_NE(mds.find("| rows | run | bottleneck |"), std::string::npos) << mds;
+  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib is not installed";
+  EXPECT_TRUE(is_png(dir + "/reproduce_iim.png")) << r.out;
+  EXPECT_FALSE(exists(dir + "/reproduce_stereo.png")) << "only the systems of the rows run";
 }
 
 TEST(RunReport, APlotFolderThatIsAFileIsBadInput) {
