@@ -268,6 +268,7 @@ int main(int argc, char** argv) {
   }
   std::string md = zvp::reproduce::print_table(rows, sets, unused_by);
   md += zvp::reproduce::print_bottlenecks(run_list);
+  std::fflush(stdout);  // before the golden check's and the plots' lines on stderr
   if (!golden_out.empty() && !zvp::reproduce::write_golden(rows, golden_out)) return 1;
   if (!golden_in.empty()) {
     const int diffs = zvp::reproduce::check_golden(rows, golden_in, quiet);

@@ -22,7 +22,8 @@
 
 namespace zvp {
 
-// Starts sampling the byte counters of every port and the DRAM busy time.
+// Starts sampling the byte counters of every port and the DRAM busy time (the streams report
+// their FIFO occupancy themselves, platform/sc/trace_probes.h).
 void start_time_series(const StatsRegistry& stats, double interval_s, size_t max_intervals);
 // The active time series as JSON (closed at end_s), or null when none runs.
 nlohmann::json time_series_json(double end_s);
