@@ -286,10 +286,14 @@ int main(int argc, char** argv) {
   const std::string report = nlohmann::json{{"rows", rows}, {"runs", run_list}}.dump(2) + "\n";
   write_out("--json", json_out, report);
   write_out("--md", md_out, md);
-  // The paper against the simulated values, one PNG per system, in the output folder.
+  // The paper against the simulated values, one PNG per system, in the output folder (for the
+  // rows with two numbers).
+  bool numeric = false;
+  for (const auto& r : rows)
+    numeric |= r["paper"].is_number() && r["simulated"].is_number() && r["paper"].get<double>() != 0;
   const std::string rows_json = tmp + "/rows.json";
-  write_out("(rows for the plots)", rows_json, report);
-  if (!write_failed && !zvp::reproduce::plot_rows(rows_json, outdir, quiet)) write_failed = 1;
+  if (numeric) write_out("(rows for the plots)", rows_json, report);
+  if (numeric && !write_failed && !zvp::reproduce::plot_rows(rows_json, outdir, quiet)) write_failed = 1;
   if (!quiet) std::fprintf(stderr, "reproduce: files written by the scenarios are in %s\n", outdir.c_str());
   std::string rm = "rm -rf '" + tmp + "'";
   if (std::system(rm.c_str()) != 0) {
