@@ -48,7 +48,12 @@ foreach(_t ${_platform_tests})
   get_filename_component(_name ${_t} NAME_WE)
   add_executable(${_name} ${_t} $<TARGET_OBJECTS:zvp_sc_test_main>)
   target_link_libraries(${_name} PRIVATE ${_zvp_all_libs} zvp_platform zvp_opencv GTest::gtest)
-  target_compile_definitions(${_name} PRIVATE ZVP_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
+  target_compile_definitions(${_name} PRIVATE ZVP_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+                                              ZVP_ARM_FIRMWARE_DIR="${ZVP_ARM_FIRMWARE_DIR}")
+  # The ISS tests run the ARM firmware (empty ZVP_ARM_FIRMWARE_DIR without the cross toolchain).
+  if(TARGET zvp_firmware_arm AND _name MATCHES "iss")
+    add_dependencies(${_name} zvp_firmware_arm)
+  endif()
   gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 

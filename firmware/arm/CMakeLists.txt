@@ -34,3 +34,4 @@ function(zvp_arm_app name)
 endfunction()
 
 zvp_arm_app(dma_loopback ${ZVP_SRC}/firmware/apps/dma_loopback/dma_loopback_arm.cpp)
+zvp_arm_app(refine_kernel ${ZVP_SRC}/firmware/apps/refine_kernel/refine_kernel_arm.cpp)

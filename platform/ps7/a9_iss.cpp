@@ -224,6 +224,7 @@ IssBlockCost iss_block_cost(const uint8_t* code, size_t size, uint32_t addr, boo
     const cs_insn& in = insn[i];
     bool multi = false;
     const A9Op op = classify(h, in, multi);
+    ++r.by_class[static_cast<int>(op)];
     cs_regs rd, wr;
     uint8_t nrd = 0, nwr = 0;
     if (cs_regs_access(h, &in, rd, &nrd, wr, &nwr) != CS_ERR_OK) nrd = nwr = 0;
@@ -333,6 +334,7 @@ struct A9Iss::Impl {
     uint32_t size = 0;
     unsigned instructions = 0;
     double cycles = 0;
+    unsigned by_class[kA9OpCount] = {};
   };
   std::unordered_map<uint64_t, Block> blocks;
 
@@ -517,12 +519,14 @@ struct A9Iss::Impl {
       b.size = size;
       b.instructions = 0;
       b.cycles = 0;
+      for (unsigned& k : b.by_class) k = 0;
       if (size && uc_mem_read(uc, addr, code.data(), size) == UC_ERR_OK) {
         const bool thumb = s.reg(UC_ARM_REG_CPSR) & kCpsrT;
         if (s.p.block_timing) {
           const IssBlockCost c = iss_block_cost(code.data(), size, uint32_t(addr), thumb, s.cpi);
           b.instructions = c.instructions;
           b.cycles = c.cycles;
+          for (int k = 0; k < kA9OpCount; ++k) b.by_class[k] = c.by_class[k];
         } else {
           b.instructions = thumb ? 0 : size / 4;
           if (thumb) {  // 16- or 32-bit encodings
@@ -539,6 +543,7 @@ struct A9Iss::Impl {
     s.local += b.cycles;
     s.st.instructions += b.instructions;
     ++s.st.blocks_executed;
+    for (int k = 0; k < kA9OpCount; ++k) s.st.by_class[k] += b.by_class[k];
     if (s.local >= s.p.quantum_cycles) {
       s.quantum_stop = true;
       uc_emu_stop(uc);

@@ -63,9 +63,12 @@ struct ElfImage {
   uint32_t symbol(const std::string& name) const;
 };
 
+constexpr int kA9OpCount = static_cast<int>(A9Op::kNeonMul) + 1;
+
 // One basic block as the timing model sees it.
 struct IssBlockCost {
   unsigned instructions = 0;
+  unsigned by_class[kA9OpCount] = {};  // instructions per class (an ldm/stm is one)
   double cycles = 0;
   LoopBody body;  // the block's instructions as issue-model classes and registers
 };
@@ -92,6 +95,8 @@ class A9Iss {
   struct Stats {
     uint64_t instructions = 0, blocks_executed = 0, blocks_decoded = 0, cycles = 0;
     uint64_t irqs_taken = 0, wfi = 0, gp_accesses = 0, ppi_accesses = 0;
+    // Executed instructions per class (A9Op, indexed by its value; per-block timing only).
+    uint64_t by_class[kA9OpCount] = {};
   };
   const Stats& stats() const;
   const std::string& uart_output() const;
