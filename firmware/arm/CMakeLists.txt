@@ -35,3 +35,4 @@ endfunction()
 
 zvp_arm_app(dma_loopback ${ZVP_SRC}/firmware/apps/dma_loopback/dma_loopback_arm.cpp)
 zvp_arm_app(refine_kernel ${ZVP_SRC}/firmware/apps/refine_kernel/refine_kernel_arm.cpp)
+zvp_arm_app(fc_kernel ${ZVP_SRC}/firmware/apps/fc_kernel/fc_kernel_arm.cpp)

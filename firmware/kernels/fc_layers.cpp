@@ -1,6 +1,7 @@
 // FC layers and softmax of thesis section 5.2.4 (Figure 5.11, eq. 18) with instruction counting.
 // The comment at each count names the Cortex-A9 instructions the statement compiles to; loop
-// invariants (pointers, constants) are in registers, loops count down with subs/bne.
+// invariants (pointers, constants) are in registers, loops count down with subs/bne. The plain
+// and the Figure 5.11 layer are the loops of fc_layers_core.h (also built for the A9).
 #include "firmware/kernels/fc_layers.h"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "firmware/kernels/fc_layers_core.h"
 #include "firmware/kernels/neon_emu.h"
 
 namespace zvp {
@@ -35,11 +37,12 @@ std::vector<FcLayerShape> vgg16_fc_layers() {
 
 namespace {
 
-// ReLU then quantisation to 8 bits: "cmp acc,#0; movlt q,#0; usatge q,#7,acc,asr #shift".
-inline int8_t relu_quant(int32_t acc, unsigned shift) {
-  if (acc < 0) return 0;
-  const int32_t q = acc >> shift;
-  return static_cast<int8_t>(q > 127 ? 127 : q);
+using fc_core::relu_quant;
+
+// The counts of a core loop into the mix.
+void add_to(const kernel_counts::Counts& n, InstrMix& m) {
+  m.alu += n.alu, m.mul += n.mul, m.load += n.load, m.store += n.store, m.branch += n.branch;
+  m.neon += n.neon;
 }
 
 void add_layer_traffic(const FcLayerShape& s, InstrMix& mix) {
@@ -52,62 +55,18 @@ void add_layer_traffic(const FcLayerShape& s, InstrMix& mix) {
 void fc_layer_plain(const FcLayerShape& s, const int8_t* weights, const int8_t* in, int32_t* acc,
                     int8_t* out, InstrMix& mix) {
   s.validate();
-  uint64_t alu = 0, mul = 0, load = 0, store = 0, branch = 0;
-  const int8_t* wp = weights;
-  for (unsigned j = 0; j < s.outputs; ++j) {
-    // mov a,#0; mov xp,in; add end,xp,#inputs
-    alu += 3;
-    uint32_t a = 0;  // unsigned: the 32-bit register wraps
-    for (unsigned i = 0; i < s.inputs; ++i) {
-      // ldrsb w,[wp],#1; ldrsb x,[xp],#1; cmp xp,end; mla a,w,x,a; bne
-      a += static_cast<uint32_t>(int32_t{wp[i]} * int32_t{in[i]});
-      load += 2, alu += 1, mul += 1, branch += 1;
-    }
-    wp += s.inputs;
-    acc[j] = static_cast<int32_t>(a);
-    out[j] = relu_quant(acc[j], s.quant_shift);
-    // str a; cmp/movlt/usatge; strb; subs j; bne
-    store += 2, alu += 4, branch += 1;
-  }
-  mix.alu += alu, mix.mul += mul, mix.load += load, mix.store += store, mix.branch += branch;
+  kernel_counts::Counts n;
+  fc_core::layer_plain(weights, in, s.inputs, s.outputs, s.quant_shift, acc, out, n);
+  add_to(n, mix);
   add_layer_traffic(s, mix);
 }
 
 void fc_layer_neon(const FcLayerShape& s, const int8_t* weights, const int8_t* in, int32_t* acc,
                    int8_t* out, InstrMix& mix) {
   s.validate();
-  uint64_t alu = 0, neon = 0, load = 0, store = 0, branch = 0;
-  const unsigned npc = s.inputs / 8;
-  const int8_t* wp = weights;
-  for (unsigned j = 0; j < s.outputs; ++j) {
-    // vmov.i32 q8,#0; vmov.i32 q9,#0 (Q: 2 each); mov xp,in; mov cnt,#nPC
-    neon::int32x4_t vecsum = neon::vdupq_n_s32(0), vecsum2 = neon::vdupq_n_s32(0);
-    neon += 4, alu += 2;
-    const int8_t* xp = in;
-    for (unsigned i = 0; i < npc; ++i) {
-      // vld1.8 {d0},[wp]!  (Coeff, Xil_In64 + vreinterpret_s8_s64)
-      const neon::int8x8_t coeff = neon::vld1_s8(wp);
-      // vld1.8 {d1},[xp]!  (Ifmap)
-      const neon::int8x8_t ifmap = neon::vld1_s8(xp);
-      wp += 8, xp += 8;
-      // vmull.s8 q1,d0,d1 (2); vget_high/low are d3/d2: free; vaddw.s16 q8,q8,d3 (2);
-      // vaddw.s16 q9,q9,d2 (2); subs cnt; bne
-      const neon::int16x8_t prod_q = neon::vmull_s8(coeff, ifmap);
-      vecsum = neon::vaddw_s16(vecsum, neon::vget_high_s16(prod_q));
-      vecsum2 = neon::vaddw_s16(vecsum2, neon::vget_low_s16(prod_q));
-      load += 2, neon += 6, alu += 1, branch += 1;
-    }
-    // simdsum[j] = 0 + vecsum[0] + ... + vecsum2[3]: mov a,#0; 8 x (vmov.32 r,dN[x]; add)
-    uint32_t a = 0;
-    for (int l = 0; l < 4; ++l) a += static_cast<uint32_t>(neon::vgetq_lane_s32(vecsum, l));
-    for (int l = 0; l < 4; ++l) a += static_cast<uint32_t>(neon::vgetq_lane_s32(vecsum2, l));
-    alu += 1 + 8, neon += 8;
-    acc[j] = static_cast<int32_t>(a);
-    out[j] = relu_quant(acc[j], s.quant_shift);
-    // str a; cmp/movlt/usatge; strb; subs j; bne
-    store += 2, alu += 4, branch += 1;
-  }
-  mix.alu += alu, mix.neon += neon, mix.load += load, mix.store += store, mix.branch += branch;
+  kernel_counts::Counts n;
+  fc_core::layer_neon(weights, in, s.inputs, s.outputs, s.quant_shift, acc, out, n);
+  add_to(n, mix);
   add_layer_traffic(s, mix);
 }
 

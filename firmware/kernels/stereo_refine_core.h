@@ -7,6 +7,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "firmware/kernels/kernel_counts.h"
+
 namespace zvp {
 namespace refine_core {
 
@@ -17,15 +19,8 @@ constexpr uint8_t kInvalid = 255;  // a discarded disparity (kStereoInvalid of t
 // table holds kOff + width entries.
 constexpr unsigned kOff = 256;
 
-struct Counts {
-  uint64_t alu = 0, load = 0, store = 0, branch = 0;
-};
-struct NoCounts {
-  struct Nothing {
-    constexpr Nothing& operator+=(uint64_t) { return *this; }
-  };
-  Nothing alu, load, store, branch;
-};
+using kernel_counts::Counts;
+using kernel_counts::NoCounts;
 
 template <typename T>
 inline void fill(T* first, T* last, T v) {
