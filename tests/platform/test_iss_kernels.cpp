@@ -2,7 +2,8 @@
 // firmware/kernels/*_core.h) and executed on the ISS:
 // - the refinement (thesis 3.2.3, refine_kernel.elf) on the Tsukuba disparity map of the golden
 //   stereo algorithm scaled to 640x480 (as the kernel benchmark), the FC layer (5.2.4,
-//   fc_kernel.elf: plain and Figure 5.11) on random int8 weights and inputs;
+//   fc_kernel.elf: plain and Figure 5.11) on random int8 weights and inputs, the software
+//   integral image (3.5.3, iim_kernel.elf) of the Tsukuba left image;
 // - each result is bit-exact with the native kernel's;
 // - the instructions the compiled code executes per pixel / per MAC, by class, and the ISS
 //   timing model's cycles are printed beside the native kernel's hand counts and its
@@ -22,7 +23,9 @@
 
 #include "firmware/apps/fc_kernel/fc_kernel_abi.h"
 #include "firmware/apps/refine_kernel/refine_kernel_abi.h"
+#include "firmware/apps/iim_kernel/iim_kernel_abi.h"
 #include "firmware/kernels/fc_layers.h"
+#include "ip/iim/iim_sw.h"
 #include "firmware/kernels/stereo_refine.h"
 #include "ip/stereo/stereo_algo.h"
 #include "platform/ps7/a9_iss.h"
@@ -35,13 +38,14 @@ namespace {
 std::string elf_path(const char* name) { return std::string(ZVP_ARM_FIRMWARE_DIR) + "/" + name + ".elf"; }
 const std::string kElf = elf_path("refine_kernel");
 const std::string kFcElf = elf_path("fc_kernel");
+const std::string kIimElf = elf_path("iim_kernel");
 constexpr uint32_t kMapAddr = 0x01000000, kOutAddr = 0x01800000;
 constexpr unsigned kW = 640, kH = 480, kDmax = 15;
 
 bool iss_ready() {
   struct stat st;
   return iss_available() && ZVP_ARM_FIRMWARE_DIR[0] && stat(kElf.c_str(), &st) == 0 &&
-         stat(kFcElf.c_str(), &st) == 0;
+         stat(kFcElf.c_str(), &st) == 0 && stat(kIimElf.c_str(), &st) == 0;
 }
 
 std::vector<uint8_t> load_gray(const std::string& name, unsigned& w, unsigned& h) {
@@ -116,9 +120,10 @@ struct Rig {
 
 uint64_t cls(const A9Iss::Stats& s, A9Op op) { return s.by_class[static_cast<int>(op)]; }
 
-// Compiled (ISS, b - a) vs hand-counted (m) instructions and cycles per pixel or MAC (`per`).
+// Compiled (ISS, b - a) vs hand-counted (m, by class; its cycles on the cost model)
+// instructions and cycles per pixel or MAC (`per`).
 void print_row(const char* step, const A9Iss::Stats& a, const A9Iss::Stats& b, const InstrMix& m,
-               const CpiTable& cpi, double per = double(kW) * kH, const char* unit = "px") {
+               double native_cycles, double per = double(kW) * kH, const char* unit = "px") {
   const double px = per;
   auto d = [&](A9Op op) { return double(cls(b, op) - cls(a, op)) / px; };
   const double vfp_neon = d(A9Op::kVfpMove) + d(A9Op::kVfpAdd) + d(A9Op::kVfpCmp) + d(A9Op::kVfpMul) +
@@ -129,7 +134,7 @@ void print_row(const char* step, const A9Iss::Stats& a, const A9Iss::Stats& b, c
               step, unit, double(b.instructions - a.instructions) / px, d(A9Op::kAlu), d(A9Op::kMul),
               d(A9Op::kLoad), d(A9Op::kStore), d(A9Op::kBranch), vfp_neon, unit,
               double(b.cycles - a.cycles) / px, unit, double(m.instructions()) / px, m.alu / px, m.mul / px,
-              m.load / px, m.store / px, m.branch / px, m.neon / px, unit, cpi.cycles(m) / px);
+              m.load / px, m.store / px, m.branch / px, m.neon / px, unit, native_cycles / px);
 }
 
 TEST(IssRefine, CompiledStepsAreBitExactWithTheNativeKernelAndCounted) {
@@ -167,13 +172,13 @@ TEST(IssRefine, CompiledStepsAreBitExactWithTheNativeKernelAndCounted) {
   std::printf("start-up and exit: %llu instructions, %llu cycles\n",
               static_cast<unsigned long long>(none.st.instructions),
               static_cast<unsigned long long>(none.st.cycles));
-  print_row("check", none.st, check.st, m_check, cpi);
-  print_row("fill", check.st, fill.st, m_fill, cpi);
-  print_row("median", fill.st, all.st, m_med, cpi);
+  print_row("check", none.st, check.st, m_check, cpi.cycles(m_check));
+  print_row("fill", check.st, fill.st, m_fill, cpi.cycles(m_fill));
+  print_row("median", fill.st, all.st, m_med, cpi.cycles(m_med));
   InstrMix total = m_check;
   total += m_fill;
   total += m_med;
-  print_row("total", none.st, all.st, total, cpi);
+  print_row("total", none.st, all.st, total, cpi.cycles(total));
 }
 
 TEST(IssRefine, ProgramRefusesParametersOutOfRange) {
@@ -250,12 +255,42 @@ TEST(IssFc, CompiledLayersAreBitExactWithTheNativeKernelsAndCounted) {
   std::printf("start-up and exit: %llu instructions, %llu cycles\n",
               static_cast<unsigned long long>(none.st.instructions),
               static_cast<unsigned long long>(none.st.cycles));
-  print_row("fc plain", none.st, plain.st, m_plain, cpi, macs, "MAC");
-  print_row("fc neon", none.st, neon.st, m_neon, cpi, macs / 8, "8MAC");
+  print_row("fc plain", none.st, plain.st, m_plain, cpi.cycles(m_plain), macs, "MAC");
+  print_row("fc neon", none.st, neon.st, m_neon, cpi.cycles(m_neon), macs / 8, "8MAC");
   std::printf("fc neon compiled: NEON instructions per 8 MACs %.3f (multiply %.3f)\n",
               double(cls(neon.st, A9Op::kNeon) + cls(neon.st, A9Op::kNeonMul) - cls(none.st, A9Op::kNeon) -
                      cls(none.st, A9Op::kNeonMul)) / (macs / 8),
               double(cls(neon.st, A9Op::kNeonMul) - cls(none.st, A9Op::kNeonMul)) / (macs / 8));
+}
+
+// The software integral image (3.5.3) of the Tsukuba left image against the host function.
+TEST(IssIim, CompiledSoftwareIntegralImageIsBitExactAndCounted) {
+  if (!iss_ready()) GTEST_SKIP() << "no ARM firmware or ISS in this build (gcc-arm-none-eabi, libunicorn-dev)";
+  Rig rig;
+  unsigned m, n;
+  const std::vector<uint8_t> img = load_gray("tsukuba_left.png", m, n);
+  std::vector<uint32_t> native(size_t{m} * n);
+  const SwIimCounts c = software_integral_image(img.data(), m, native.data(), m, m, n);
+  ASSERT_GT(native.back(), 0u);
+  constexpr uint32_t kSrc = 0x01000000, kDst = 0x01200000;
+  A9Iss::Stats none, run;
+  int code_none = -1, code = -1;
+  std::vector<uint32_t> iim(native.size());
+  rig.ps->cpu.set_firmware([&](Hal& hal) {
+    code_none = run_elf(hal, *rig.ps, kIimElf, "zvp_iim_params_in", zvp_iim_params{kSrc, kDst, 0, 0},
+                        [](SparseMemory&) {}, none);
+    code = run_elf(hal, *rig.ps, kIimElf, "zvp_iim_params_in", zvp_iim_params{kSrc, kDst, m, n},
+                   [&](SparseMemory& mem) { mem.write(kSrc, img.data(), img.size()); }, run);
+    rig.ps->ddr.memory().read(kDst, reinterpret_cast<uint8_t*>(iim.data()), 4 * iim.size());
+  });
+  sc_core::sc_start();
+  EXPECT_EQ(code_none, 0);
+  EXPECT_EQ(code, 0);
+  EXPECT_TRUE(iim == native) << "integral image differs from the host function";
+  InstrMix hand;
+  hand.alu = c.int_alu, hand.load = c.loads, hand.store = c.stores, hand.branch = c.branches;
+  const double native_cycles = rig.ps->cpu.params().cpi.cycles(software_integral_image_mix(m, n));
+  print_row("iim sw", none, run, hand, native_cycles, double(m) * n, "px");
 }
 
 TEST(IssFc, ProgramRefusesParametersOutOfRange) {
