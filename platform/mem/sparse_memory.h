@@ -2,7 +2,9 @@
 // size, whose pages the host kernel supplies (zero-filled) on first touch, so an untouched byte
 // reads as zero and costs nothing. Contiguity gives every client (bus models, an instruction-set
 // simulator mapping DRAM) the same bytes through one pointer, and an access is a plain copy with
-// no page lookup. The store also remembers which 64 KiB pages were ever written.
+// no page lookup. The store also remembers which 64 KiB pages were ever written: until a client
+// takes the writable host view, a read of pages never written is answered with zeros without
+// touching the host pages (a host kernel may supply fresh zero-filled pages even for reads).
 #pragma once
 #include <cstdint>
 #include <cstring>
@@ -38,7 +40,11 @@ class SparseMemory {
   bool contains(uint64_t addr, uint64_t len) const { return addr < size_ && len <= size_ - addr; }
 
   // The caller checks contains(addr, len) first (bus models answer an error response otherwise).
-  void read(uint64_t addr, uint8_t* dst, uint64_t len) const { std::memcpy(dst, base_ + addr, len); }
+  void read(uint64_t addr, uint8_t* dst, uint64_t len) const {
+    if (!len) return;
+    if (!exposed_ && never_written(addr, len)) std::memset(dst, 0, len);
+    else std::memcpy(dst, base_ + addr, len);
+  }
   void write(uint64_t addr, const uint8_t* src, uint64_t len) {
     if (!len) return;
     std::memcpy(base_ + addr, src, len);
@@ -46,19 +52,29 @@ class SparseMemory {
       if (!written_[pg]) written_[pg] = true, ++pages_written_;
   }
   // Host view of the whole store (size() bytes). Writes through it are not counted by
-  // pages_allocated().
-  uint8_t* data() { return base_; }
+  // pages_allocated(); from then on every read copies from the host pages.
+  uint8_t* data() {
+    exposed_ = true;
+    return base_;
+  }
   const uint8_t* data() const { return base_; }
   // Number of 64 KiB pages written at least once through write().
   size_t pages_allocated() const { return pages_written_; }
 
  private:
+  bool never_written(uint64_t addr, uint64_t len) const {
+    for (uint64_t pg = addr >> kShift, last = (addr + len - 1) >> kShift; pg <= last; ++pg)
+      if (written_[pg]) return false;
+    return true;
+  }
+
   static constexpr unsigned kShift = 16;
   static constexpr uint64_t kPage = 1ull << kShift;
   uint64_t size_;
   uint8_t* base_ = nullptr;
   std::vector<bool> written_;
   size_t pages_written_ = 0;
+  bool exposed_ = false;  // data() handed out a writable view
 };
 
 }  // namespace zvp
