@@ -55,7 +55,18 @@ void TrafficGen::complete_at(Slot* s, sc_time at) {
   done_heap_.emplace_back(at, s);
   auto cmp = [](const auto& a, const auto& b) { return a.first > b.first; };
   std::push_heap(done_heap_.begin(), done_heap_.end(), cmp);
-  resp_ev_.notify(SC_ZERO_TIME);
+  const sc_time now = sc_core::sc_time_stamp();
+  // The blocked time is counted in pieces cut at every response.
+  if (waiting_ && wait_blocked_) {
+    blocked_ps += ps_between(wait_from_, now);
+    wait_from_ = now;
+  }
+  // One wake at the earliest completion (an earlier pending notification stays).
+  wake_ev_.notify(at > now ? at - now : SC_ZERO_TIME);
+}
+
+uint64_t TrafficGen::ps_between(sc_time from, sc_time to) {
+  return static_cast<uint64_t>((to - from).to_seconds() * 1e12 + 0.5);
 }
 
 void TrafficGen::retire(Slot* s) {
@@ -74,7 +85,10 @@ void TrafficGen::retire(Slot* s) {
 tlm::tlm_sync_enum TrafficGen::nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time& d) {
   if (ph == tlm::BEGIN_RESP) {
     for (auto& s : slots_)
-      if (&s.p == &p) complete_at(&s, sc_core::sc_time_stamp() + d);
+      if (&s.p == &p) {
+        complete_at(&s, sc_core::sc_time_stamp() + d);
+        break;
+      }
   }
   return tlm::TLM_COMPLETED;
 }
@@ -130,9 +144,10 @@ void TrafficGen::run() {
       if (m_axi->nb_transport_fw(s->p, ph, d) == tlm::TLM_COMPLETED) complete_at(s, now + d);
       continue;
     }
-    // Sleep until the next completion, the next issue slot, or a new response.
-    sc_time wake = sc_core::SC_ZERO_TIME;
+    // Sleep until the next completion, the next issue slot, or an earlier completion that a
+    // response announces (complete_at).
     bool have = false;
+    sc_time wake;
     if (!done_heap_.empty()) {
       wake = done_heap_.front().first;
       have = true;
@@ -141,10 +156,13 @@ void TrafficGen::run() {
       wake = next_issue;
       have = true;
     }
-    const bool blocked = issued_bytes_ < p_.total_bytes && in_flight_ >= p_.outstanding;
-    if (have) wait(wake - now, resp_ev_);
-    else wait(resp_ev_);
-    if (blocked) blocked_ps += static_cast<uint64_t>((sc_core::sc_time_stamp() - now).to_seconds() * 1e12 + 0.5);
+    if (have) wake_ev_.notify(wake - now);
+    waiting_ = true;
+    wait_blocked_ = issued_bytes_ < p_.total_bytes && in_flight_ >= p_.outstanding;
+    wait_from_ = now;
+    wait(wake_ev_);
+    waiting_ = false;
+    if (wait_blocked_) blocked_ps += ps_between(wait_from_, sc_core::sc_time_stamp());
   }
   done_ = true;
   finish_ = sc_core::sc_time_stamp();

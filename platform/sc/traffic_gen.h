@@ -66,13 +66,16 @@ class TrafficGen final : public sc_core::sc_module {
   void run();
   tlm::tlm_sync_enum nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
   void complete_at(Slot* s, sc_core::sc_time at);
+  static uint64_t ps_between(sc_core::sc_time from, sc_core::sc_time to);
   void retire(Slot* s);
 
   TrafficParams p_;
   int master_;
   std::vector<Slot> slots_;
   std::vector<std::pair<sc_core::sc_time, Slot*>> done_heap_;
-  sc_core::sc_event resp_ev_, done_ev_;
+  sc_core::sc_event wake_ev_, done_ev_;  // wake_ev_: the run thread's only wake-up
+  bool waiting_ = false, wait_blocked_ = false;  // the thread sleeps (with all slots in flight)
+  sc_core::sc_time wait_from_;                   // since
   uint64_t bytes_ = 0, issued_bytes_ = 0;
   uint64_t seq_addr_ = 0;
   unsigned in_flight_ = 0;
