@@ -90,6 +90,7 @@ tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_pha
   }
   issued_at_[&p] = now;
   const bool w = p.is_write();
+  apply_releases(sc_core::sc_time_stamp());
   if (wave_) wave_->request(w, now, addr, a.beats, a.id);
   if ((w ? pend_wr_ : pend_rd_).empty() && fits(w, a.beats)) {
     sc_time up;
@@ -101,6 +102,7 @@ tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_pha
     return tlm::TLM_ACCEPTED;
   }
   (w ? pend_wr_ : pend_rd_).push_back(Pending{&p, now});
+  if (!releases_.empty()) release_ev_.notify(releases_.front().at - sc_core::sc_time_stamp());
   return tlm::TLM_ACCEPTED;
 }
 
@@ -205,16 +207,22 @@ void AxiSlavePort::respond(tlm::tlm_generic_payload& p, sc_time delay) {
   s_axi->nb_transport_bw(p, ph, delay);
 }
 
+// Acceptance slots and FIFO space come back at their release times. Only a waiting burst (or
+// a waveform of the counts) needs a wake at those times; otherwise they are applied when the
+// next burst arrives.
+bool AxiSlavePort::release_wake_needed() const {
+  return tracing_ || !pend_rd_.empty() || !pend_wr_.empty();
+}
+
 void AxiSlavePort::schedule_release(sc_time at, bool write, unsigned beats) {
   releases_.push_back(Release{at, write, beats});
   std::push_heap(releases_.begin(), releases_.end(),
                  [](const Release& a, const Release& b) { return a.at > b.at; });
-  release_ev_.notify(at - sc_core::sc_time_stamp());
+  if (release_wake_needed()) release_ev_.notify(at - sc_core::sc_time_stamp());
 }
 
-void AxiSlavePort::release_proc() {
+void AxiSlavePort::apply_releases(sc_time now) {
   auto cmp = [](const Release& a, const Release& b) { return a.at > b.at; };
-  sc_time now = sc_core::sc_time_stamp();
   while (!releases_.empty() && releases_.front().at <= now) {
     Release r = releases_.front();
     std::pop_heap(releases_.begin(), releases_.end(), cmp);
@@ -227,6 +235,11 @@ void AxiSlavePort::release_proc() {
       rd_fifo_used_ -= r.beats;
     }
   }
+}
+
+void AxiSlavePort::release_proc() {
+  const sc_time now = sc_core::sc_time_stamp();
+  apply_releases(now);
   // Admit waiting bursts in order.
   for (bool w : {false, true}) {
     auto& q = w ? pend_wr_ : pend_rd_;
@@ -246,7 +259,7 @@ void AxiSlavePort::release_proc() {
       if (forward(*pd.p, start, up)) respond(*pd.p, up - now);
     }
   }
-  if (!releases_.empty()) release_ev_.notify(releases_.front().at - now);
+  if (!releases_.empty() && release_wake_needed()) release_ev_.notify(releases_.front().at - now);
 }
 
 void AxiSlavePort::b_transport(tlm::tlm_generic_payload& p, sc_time& d) {
@@ -272,6 +285,7 @@ void AxiSlavePort::trace(sc_core::sc_trace_file* tf) {
   // Plain members traced by reference: the VCD samples them at the end of every time step.
   sc_core::sc_trace(tf, rd_out_, std::string(name()) + ".rd_outstanding");
   sc_core::sc_trace(tf, wr_out_, std::string(name()) + ".wr_outstanding");
+  tracing_ = true;
   if (auto* w = dynamic_cast<VcdWriter*>(tf)) wave_ = std::make_unique<AxiWave>(*w, name(), period_);
 }
 

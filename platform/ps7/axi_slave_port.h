@@ -96,6 +96,8 @@ class AxiSlavePort final : public sc_core::sc_module {
   sc_core::sc_time on_ddr_done(tlm::tlm_generic_payload& p, sc_core::sc_time ddr_delay);
   void respond(tlm::tlm_generic_payload& p, sc_core::sc_time delay);
   void release_proc();
+  void apply_releases(sc_core::sc_time now);
+  bool release_wake_needed() const;
   void schedule_release(sc_core::sc_time at, bool write, unsigned beats);
 
   SlavePortParams p_;
@@ -107,6 +109,7 @@ class AxiSlavePort final : public sc_core::sc_module {
   std::unordered_map<tlm::tlm_generic_payload*, Waiter*> blocking_;
   std::vector<Release> releases_;  // min-heap by time
   sc_core::sc_event release_ev_;
+  bool tracing_ = false;  // the outstanding counts are in a waveform: keep them current
   Stats st_;
   int tl_track_ = -2, tl_track_w_ = -2;  // timeline tracks of reads / writes (-2: not asked yet)
   std::unique_ptr<AxiWave> wave_;        // the port's AXI channels in the VCD
