@@ -56,6 +56,18 @@ void AxiSlavePort::waves(tlm::tlm_generic_payload& p, F f) {
   if (e && e->wave) f(*e->wave);
 }
 
+// The bursts in flight are few (acceptance limits them): a short list beats a hash map.
+std::vector<std::pair<tlm::tlm_generic_payload*, sc_time>>::iterator AxiSlavePort::find_issued(
+    tlm::tlm_generic_payload* p) {
+  return std::find_if(issued_at_.begin(), issued_at_.end(), [p](const auto& e) { return e.first == p; });
+}
+
+void AxiSlavePort::set_issued(tlm::tlm_generic_payload* p, sc_time at) {
+  auto it = find_issued(p);
+  if (it != issued_at_.end()) it->second = at;
+  else issued_at_.emplace_back(p, at);
+}
+
 bool AxiSlavePort::fits(bool write, unsigned beats) const {
   if (write) return wr_out_ < p_.wr_accept && wr_fifo_used_ + beats <= p_.wr_fifo_beats;
   return rd_out_ < p_.rd_accept && rd_fifo_used_ + beats <= p_.rd_fifo_beats;
@@ -88,7 +100,7 @@ tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_pha
     ph = tlm::BEGIN_RESP;
     return tlm::TLM_COMPLETED;
   }
-  issued_at_[&p] = now;
+  set_issued(&p, now);
   const bool w = p.is_write();
   apply_releases(sc_core::sc_time_stamp());
   if (wave_) wave_->request(w, now, addr, a.beats, a.id);
@@ -152,7 +164,7 @@ sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, sc_time ddr_delay
     schedule_release(rd_chan_free_, false, a.beats);
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) { v.data(false, start, rd_chan_free_); });
   }
-  auto it = issued_at_.find(&p);
+  auto it = find_issued(&p);
   if (it != issued_at_.end()) {
     if (Timeline* tl = Timeline::active()) {
       if (tl_track_ == -2) {
@@ -175,9 +187,10 @@ sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, sc_time ddr_delay
     if (lat_hist_.empty()) lat_hist_.assign(kLatBins, 0);
     ++lat_hist_[std::min<uint64_t>(lat, kLatBins - 1)];
     ++lat_n_;
-    issued_at_.erase(it);
+    *it = issued_at_.back();
+    issued_at_.pop_back();
   }
-  TimeSeries::poll(now.to_seconds());
+  TimeSeries::poll(ft_.seconds(now));
   if (p.is_write()) {
     st_.write_bytes += p.get_data_length();
     ++st_.write_bursts;
@@ -197,7 +210,7 @@ tlm::tlm_sync_enum AxiSlavePort::nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_pha
 }
 
 void AxiSlavePort::respond(tlm::tlm_generic_payload& p, sc_time delay) {
-  auto it = blocking_.find(&p);
+  auto it = blocking_.empty() ? blocking_.end() : blocking_.find(&p);
   if (it != blocking_.end()) {
     it->second->delay = delay;
     it->second->ev.notify(SC_ZERO_TIME);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <systemc>
@@ -16,6 +17,7 @@
 #include <tlm_utils/simple_target_socket.h>
 
 #include "platform/axi/axi_ext.h"
+#include "platform/sc/fast_time.h"
 
 namespace zvp {
 
@@ -102,10 +104,14 @@ class AxiSlavePort final : public sc_core::sc_module {
 
   SlavePortParams p_;
   sc_core::sc_time period_;
+  FastTime ft_;
   unsigned rd_out_ = 0, wr_out_ = 0, rd_fifo_used_ = 0, wr_fifo_used_ = 0;
   sc_core::sc_time rd_chan_free_, wr_chan_free_;
   std::deque<Pending> pend_rd_, pend_wr_;
-  std::unordered_map<tlm::tlm_generic_payload*, sc_core::sc_time> issued_at_;
+  std::vector<std::pair<tlm::tlm_generic_payload*, sc_core::sc_time>> issued_at_;  // in flight
+  std::vector<std::pair<tlm::tlm_generic_payload*, sc_core::sc_time>>::iterator find_issued(
+      tlm::tlm_generic_payload* p);
+  void set_issued(tlm::tlm_generic_payload* p, sc_core::sc_time at);
   std::unordered_map<tlm::tlm_generic_payload*, Waiter*> blocking_;
   std::vector<Release> releases_;  // min-heap by time
   sc_core::sc_event release_ev_;

@@ -146,6 +146,7 @@ DdrController::DdrController(sc_core::sc_module_name name, const DdrParams& p)
   period_ = sc_time(period_ps_, SC_PS);
   period_units_ = period_ps_ * 1e-12 / sc_core::sc_get_time_resolution().to_seconds();
   port_ps_per_byte_ = 1e6 / (p_.port_clock_mhz * p_.port_bits / 8.0);
+  pipe_time_ = sc_time(p_.pipeline_cycles * period_ps_, SC_PS);
   for (unsigned i = 0; i < kSources; ++i) {
     s_axi[i].register_nb_transport_fw(this, &DdrController::nb_fw, static_cast<int>(i));
     s_axi[i].register_b_transport(this, &DdrController::b_transport, static_cast<int>(i));
@@ -196,7 +197,7 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
   const unsigned pt = port_of(static_cast<unsigned>(src));
   sc_time now = sc_core::sc_time_stamp();
   Req r{&p, now + d, pt, static_cast<unsigned>(src)};
-  sc_time dram_free(dram_free_ps_, SC_PS);
+  const sc_time dram_free = ft_.ps(dram_free_ps_);
   if (d == SC_ZERO_TIME && queues_empty() && dram_free <= now && port_free_[pt] <= now) {
     d = serve(r);  // bus idle: decided at once, early completion on the return path
     ph = tlm::BEGIN_RESP;
@@ -230,7 +231,7 @@ void DdrController::b_transport(int src, tlm::tlm_generic_payload& p, sc_time& d
 }
 
 void DdrController::respond(tlm::tlm_generic_payload* p, unsigned src, sc_time delay) {
-  auto it = blocking_.find(p);
+  auto it = blocking_.empty() ? blocking_.end() : blocking_.find(p);
   if (it != blocking_.end()) {
     it->second->delay = delay;
     it->second->ev.notify(SC_ZERO_TIME);
@@ -242,7 +243,7 @@ void DdrController::respond(tlm::tlm_generic_payload* p, unsigned src, sc_time d
 
 void DdrController::arbitrate() {
   sc_time now = sc_core::sc_time_stamp();
-  sc_time dram_free(dram_free_ps_, SC_PS);
+  const sc_time dram_free = ft_.ps(dram_free_ps_);
   if (dram_free > now) {
     wake_.notify(dram_free - now);
     return;
@@ -270,14 +271,15 @@ void DdrController::arbitrate() {
   rr_ = (static_cast<unsigned>(pick) + 1) % kPorts;
   sc_time delay = serve(r);
   respond(r.p, r.src, delay);
-  if (!queues_empty()) wake_.notify(sc_time(dram_free_ps_, SC_PS) - now);
+  if (!queues_empty()) wake_.notify(ft_.ps(dram_free_ps_) - now);
 }
 
 sc_time DdrController::serve(const Req& r) {
   tlm::tlm_generic_payload& p = *r.p;
   sc_time now = sc_core::sc_time_stamp();
-  TimeSeries::poll(now.to_seconds());
-  const double now_ps = now.to_seconds() * 1e12;
+  const double now_s = ft_.seconds(now);
+  TimeSeries::poll(now_s);
+  const double now_ps = now_s * 1e12;
   const uint64_t addr = p.get_address();
   const uint32_t len = p.get_data_length();
   const bool write = p.is_write();
@@ -285,7 +287,7 @@ sc_time DdrController::serve(const Req& r) {
   AxiExt* ext = nullptr;
   p.get_extension(ext);
   if (now > r.arrival) {
-    st.wait_cycles += static_cast<uint64_t>((now - r.arrival).to_seconds() * 1e12 / period_ps_);
+    st.wait_cycles += static_cast<uint64_t>(ft_.seconds(now - r.arrival) * 1e12 / period_ps_);
     if (ext) {
       ext->wait_time += now - r.arrival;
       ext->arb_from = r.arrival;
@@ -327,7 +329,7 @@ sc_time DdrController::serve(const Req& r) {
   dram_free_ps_ = start_ps + service_ps;
   busy_ps_ += service_ps;
   if (Timeline* tl = Timeline::active()) tl->busy("DDR", "DDR utilisation %", start_ps * 1e-6, dram_free_ps_ * 1e-6);
-  port_free_[r.port] = now + sc_time(bus_bytes * port_ps_per_byte_, SC_PS);
+  port_free_[r.port] = now + ft_.ps(bus_bytes * port_ps_per_byte_);
   if (write) {
     st.write_bytes += len;
     ++st.write_bursts;
@@ -339,8 +341,8 @@ sc_time DdrController::serve(const Req& r) {
     busy_on_ev_.notify(SC_ZERO_TIME);
     busy_off_ev_.notify(sc_time(dram_free_ps_ - now_ps, SC_PS));
   }
-  double done_ps = std::max(dram_free_ps_, port_free_[r.port].to_seconds() * 1e12);
-  return sc_time(done_ps - now_ps + p_.latency_cycles * period_ps_, SC_PS);
+  double done_ps = std::max(dram_free_ps_, ft_.seconds(port_free_[r.port]) * 1e12);
+  return ft_.ps(done_ps - now_ps + p_.latency_cycles * period_ps_);
 }
 
 // ---- ddr.model = device ----------------------------------------------------------------
@@ -421,7 +423,7 @@ tlm::tlm_sync_enum DdrController::nb_fw_device(unsigned src, tlm::tlm_generic_pa
   if (write) {
     // The write data crosses the controller's AXI port before the request can be queued.
     sc_time start = std::max(r->arrival, port_wr_free_[pt]);
-    port_wr_free_[pt] = start + sc_time(bus_bytes * port_ps_per_byte_, SC_PS);
+    port_wr_free_[pt] = start + ft_.ps(bus_bytes * port_ps_per_byte_);
     r->ready = port_wr_free_[pt];
   }
   DdrTxn t;
@@ -471,7 +473,7 @@ void DdrController::dev_respond(DevReq* r, sc_time done) {
   const sc_time now = sc_core::sc_time_stamp();
   if (done < now) done = now;
   const bool w = r->p->is_write();
-  const double lat_ps = (done - r->arrival).to_seconds() * 1e12;
+  const double lat_ps = ft_.seconds(done - r->arrival) * 1e12;
   lat_port_[r->port * 2 + w].add(lat_ps, period_ps_);
   lat_src_[r->src * 2 + w].add(lat_ps, period_ps_);
   if (r == inline_) {
@@ -484,14 +486,14 @@ void DdrController::dev_respond(DevReq* r, sc_time done) {
 
 void DdrController::accepted(const DdrTxn& t, int64_t cycle) {
   if (!t.write) return;
-  TimeSeries::poll(sc_core::sc_time_stamp().to_seconds());
+  TimeSeries::poll(ft_.seconds(sc_core::sc_time_stamp()));
   DevReq* r = static_cast<DevReq*>(t.tag);
   const sc_time g = std::max(cycle_time(cycle), r->ready);
   AxiExt* ext = nullptr;
   r->p->get_extension(ext);
   PortStats& st = ps_[r->port];
   if (g > r->ready) {
-    st.wait_cycles += static_cast<uint64_t>((g - r->ready).to_seconds() * 1e12 / period_ps_);
+    st.wait_cycles += static_cast<uint64_t>(ft_.seconds(g - r->ready) * 1e12 / period_ps_);
     if (ext) {
       ext->wait_time += g - r->ready;
       ext->arb_from = r->ready;
@@ -501,11 +503,11 @@ void DdrController::accepted(const DdrTxn& t, int64_t cycle) {
   st.write_bytes += r->p->get_data_length();
   ++st.write_bursts;
   // Posted: the response leaves once the controller holds the data.
-  dev_respond(r, g + sc_time(p_.pipeline_cycles * period_ps_, SC_PS));
+  dev_respond(r, g + pipe_time_);
 }
 
 void DdrController::scheduled(const DdrTxn& t, const DramDevice::Plan& pl, int64_t cycle) {
-  TimeSeries::poll(sc_core::sc_time_stamp().to_seconds());
+  TimeSeries::poll(ft_.seconds(sc_core::sc_time_stamp()));
   DevReq* r = static_cast<DevReq*>(t.tag);
   const double busy = double(t.n) * (p_.timing.bl / 2) * period_ps_;
   busy_ps_ += busy;
@@ -519,7 +521,7 @@ void DdrController::scheduled(const DdrTxn& t, const DramDevice::Plan& pl, int64
   if (tracing_) {
     const sc_time now = sc_core::sc_time_stamp();
     const sc_time beg = cycle_time(pl.data_start);
-    dram_free_ps_ = std::max(dram_free_ps_, end.to_seconds() * 1e12);
+    dram_free_ps_ = std::max(dram_free_ps_, ft_.seconds(end) * 1e12);
     busy_on_ev_.notify(beg > now ? beg - now : SC_ZERO_TIME);
     busy_off_ev_.notify(end > now ? end - now : SC_ZERO_TIME);
   }
@@ -529,7 +531,7 @@ void DdrController::scheduled(const DdrTxn& t, const DramDevice::Plan& pl, int64
     PortStats& st = ps_[r->port];
     const sc_time dec = cycle_time(cycle);
     if (dec > r->arrival) {
-      st.wait_cycles += static_cast<uint64_t>((dec - r->arrival).to_seconds() * 1e12 / period_ps_);
+      st.wait_cycles += static_cast<uint64_t>(ft_.seconds(dec - r->arrival) * 1e12 / period_ps_);
       if (ext) {
         ext->wait_time += dec - r->arrival;
         ext->arb_from = r->arrival;
@@ -538,11 +540,11 @@ void DdrController::scheduled(const DdrTxn& t, const DramDevice::Plan& pl, int64
     }
     st.read_bytes += r->p->get_data_length();
     ++st.read_bursts;
-    const sc_time pipe(p_.pipeline_cycles * period_ps_, SC_PS);
+    const sc_time& pipe = pipe_time_;
     // Read data leave through the controller's AXI port as they come from the PHY.
     const sc_time first = cycle_time(pl.data_start) + pipe;
     const sc_time start = std::max(port_rd_free_[r->port], first);
-    port_rd_free_[r->port] = start + sc_time(r->bus_bytes * port_ps_per_byte_, SC_PS);
+    port_rd_free_[r->port] = start + ft_.ps(r->bus_bytes * port_ps_per_byte_);
     dev_respond(r, std::max(end + pipe, port_rd_free_[r->port]));
   }
   req_free_.push_back(r);

@@ -26,6 +26,7 @@
 #include "platform/axi/axi_ext.h"
 #include "platform/mem/sparse_memory.h"
 #include "platform/ps7/ddr_scheduler.h"
+#include "platform/sc/fast_time.h"
 
 namespace zvp {
 
@@ -121,6 +122,8 @@ class DdrController final : public sc_core::sc_module, private DdrScheduler::Lis
   SparseMemory mem_;
   sc_core::sc_time period_;
   double period_ps_;
+  FastTime ft_;
+  sc_core::sc_time pipe_time_;  // pipeline_cycles, the device model's path outside the DRAM
   double port_ps_per_byte_;
   std::array<std::deque<Req>, kPorts> q_;
   std::array<sc_core::sc_time, kPorts> port_free_{};
@@ -162,7 +165,7 @@ class DdrController final : public sc_core::sc_module, private DdrScheduler::Lis
   void schedule_wake();
   int64_t cycle_floor(const sc_core::sc_time& t) const;
   int64_t cycle_ceil(const sc_core::sc_time& t) const;
-  sc_core::sc_time cycle_time(int64_t c) const { return sc_core::sc_time(double(c) * period_ps_, sc_core::SC_PS); }
+  sc_core::sc_time cycle_time(int64_t c) const { return ft_.ps(double(c) * period_ps_); }
   void accepted(const DdrTxn& t, int64_t cycle) override;
   void scheduled(const DdrTxn& t, const DramDevice::Plan& p, int64_t cycle) override;
   void dev_respond(DevReq* r, sc_core::sc_time done);

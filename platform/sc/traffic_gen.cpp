@@ -65,17 +65,17 @@ void TrafficGen::complete_at(Slot* s, sc_time at) {
   wake_ev_.notify(at > now ? at - now : SC_ZERO_TIME);
 }
 
-uint64_t TrafficGen::ps_between(sc_time from, sc_time to) {
-  return static_cast<uint64_t>((to - from).to_seconds() * 1e12 + 0.5);
+uint64_t TrafficGen::ps_between(sc_time from, sc_time to) const {
+  return static_cast<uint64_t>(ft_.seconds(to - from) * 1e12 + 0.5);
 }
 
 void TrafficGen::retire(Slot* s) {
   sc_time now = sc_core::sc_time_stamp();
-  uint64_t lat = static_cast<uint64_t>((now - s->issued).to_seconds() * 1e12 + 0.5);
+  uint64_t lat = ps_between(s->issued, now);
   latency_ps_sum += lat;
   latency_ps_min = std::min(latency_ps_min, lat);
   latency_ps_max = std::max(latency_ps_max, lat);
-  wait_ps += static_cast<uint64_t>(s->ext->wait_time.to_seconds() * 1e12 + 0.5);
+  wait_ps += static_cast<uint64_t>(ft_.seconds(s->ext->wait_time) * 1e12 + 0.5);
   if (s->p.get_response_status() != tlm::TLM_OK_RESPONSE) ++errors;
   else bytes_ += s->p.get_data_length();
   s->busy = false;

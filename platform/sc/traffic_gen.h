@@ -12,6 +12,7 @@
 #include <tlm_utils/simple_initiator_socket.h>
 
 #include "platform/axi/axi_ext.h"
+#include "platform/sc/fast_time.h"
 
 namespace zvp {
 
@@ -66,7 +67,7 @@ class TrafficGen final : public sc_core::sc_module {
   void run();
   tlm::tlm_sync_enum nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
   void complete_at(Slot* s, sc_core::sc_time at);
-  static uint64_t ps_between(sc_core::sc_time from, sc_core::sc_time to);
+  uint64_t ps_between(sc_core::sc_time from, sc_core::sc_time to) const;
   void retire(Slot* s);
 
   TrafficParams p_;
@@ -82,6 +83,7 @@ class TrafficGen final : public sc_core::sc_module {
   bool done_ = false;
   sc_core::sc_time finish_;
   std::mt19937_64 rng_;
+  FastTime ft_;
 };
 
 }  // namespace zvp
