@@ -15,32 +15,36 @@ class FastTime {
  public:
   FastTime()
       : res_fs_(static_cast<double>(std::llround(sc_core::sc_get_time_resolution().to_seconds() * 1e15))),
-        ps_scale_(1e3 / res_fs_),
-        unit_(sc_core::sc_time::from_value(1)) {}
+        ps_scale_(1e3 / res_fs_) {}
 
   // sc_core::sc_time(v, sc_core::SC_PS)
   sc_core::sc_time ps(double v) const {
     if (v == 0) return sc_core::SC_ZERO_TIME;
-    // Two rounding steps as in the kernel (no fused multiply-add).
-    volatile double scaled = v * ps_scale_;
-    volatile double tmp = scaled + 0.5;
-    return units(static_cast<uint64_t>(static_cast<int64_t>(tmp)));
+    double scaled = v * ps_scale_;
+    separate_rounding(scaled);  // the kernel rounds the product, then the sum
+    const double tmp = scaled + 0.5;
+    return sc_core::sc_time::from_value(static_cast<uint64_t>(static_cast<int64_t>(tmp)));
   }
   // t.to_seconds()
   double seconds(const sc_core::sc_time& t) const {
     return static_cast<double>(t.value()) * res_fs_ * 1e-15;
   }
-  // sc_core::sc_time::from_value(v)
-  sc_core::sc_time units(uint64_t v) const {
-    // unit x v is exact while v + 0.5 is a double; beyond, the kernel's own constructor.
-    if (v < (uint64_t(1) << 52)) return unit_ * static_cast<double>(v);
-    return sc_core::sc_time::from_value(v);
-  }
 
  private:
+  // Keeps the compiler from fusing a multiply and the following add into one rounding.
+  static void separate_rounding(double& x) {
+#if defined(__x86_64__) || defined(__i386__)
+    asm("" : "+x"(x));
+#elif defined(__aarch64__)
+    asm("" : "+w"(x));
+#else
+    volatile double v = x;
+    x = v;
+#endif
+  }
+
   double res_fs_;    // time resolution in femtoseconds
   double ps_scale_;  // resolution units per picosecond
-  sc_core::sc_time unit_;
 };
 
 }  // namespace zvp

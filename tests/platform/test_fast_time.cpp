@@ -28,10 +28,8 @@ TEST(FastTime, EqualsTheKernelsConversions) {
     const sc_time k(v, sc_core::SC_PS);
     ASSERT_EQ(ft.ps(v), k) << v;
     ASSERT_EQ(ft.seconds(k), k.to_seconds()) << v;
-    ASSERT_EQ(ft.units(k.value()), k) << v;
     ++checked;
   }
   EXPECT_EQ(ft.ps(0), sc_core::SC_ZERO_TIME);
-  EXPECT_EQ(ft.units(uint64_t(1) << 60), sc_time::from_value(uint64_t(1) << 60));
   EXPECT_EQ(checked, 2000000);
 }
