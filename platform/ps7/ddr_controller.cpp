@@ -442,20 +442,20 @@ tlm::tlm_sync_enum DdrController::nb_fw_device(unsigned src, tlm::tlm_generic_pa
     // Nothing else queued: decided now, and answered on the return path when possible.
     inline_ = r;
     inline_done_ = false;
-    sched_->run(c);
+    const int64_t next = sched_->run(c);
     inline_ = nullptr;
+    schedule_wake(next);
     if (inline_done_) {
       d = inline_at_ - now;
-      schedule_wake();
       return tlm::TLM_COMPLETED;
     }
+    return tlm::TLM_ACCEPTED;
   }
-  schedule_wake();
+  schedule_wake(sched_->next_event());
   return tlm::TLM_ACCEPTED;
 }
 
-void DdrController::schedule_wake() {
-  const int64_t n = sched_->next_event();
+void DdrController::schedule_wake(int64_t n) {
   if (n == DdrScheduler::kNever || n >= wake_at_) return;  // an earlier wake is pending
   wake_at_ = n;
   const sc_time now = sc_core::sc_time_stamp();
@@ -465,8 +465,7 @@ void DdrController::schedule_wake() {
 
 void DdrController::sched_proc() {
   wake_at_ = DdrScheduler::kNever;
-  sched_->run(cycle_floor(sc_core::sc_time_stamp()));
-  schedule_wake();
+  schedule_wake(sched_->run(cycle_floor(sc_core::sc_time_stamp())));
 }
 
 void DdrController::dev_respond(DevReq* r, sc_time done) {

@@ -162,7 +162,7 @@ class DdrController final : public sc_core::sc_module, private DdrScheduler::Lis
   };
   tlm::tlm_sync_enum nb_fw_device(unsigned src, tlm::tlm_generic_payload& p, sc_core::sc_time& d);
   void sched_proc();
-  void schedule_wake();
+  void schedule_wake(int64_t next_event);  // next_event: the scheduler's next_event()
   int64_t cycle_floor(const sc_core::sc_time& t) const;
   int64_t cycle_ceil(const sc_core::sc_time& t) const;
   sc_core::sc_time cycle_time(int64_t c) const { return ft_.ps(double(c) * period_ps_); }

@@ -73,14 +73,17 @@ int64_t DdrScheduler::next_event() const {
   return t;
 }
 
-void DdrScheduler::run(int64_t now) {
+int64_t DdrScheduler::run(int64_t now) {
+  int64_t c;
   while (true) {
-    const int64_t c = next_event();
+    c = next_event();
     if (c > now) break;
     cur_ = std::max(cur_, c);
     step(cur_);
   }
+  // Moving cur_ up to now changes no event beyond now: c stays the next one.
   cur_ = std::max(cur_, now);
+  return c;
 }
 
 void DdrScheduler::occ_add(unsigned s, int delta, int64_t c) {

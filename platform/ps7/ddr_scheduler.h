@@ -98,8 +98,8 @@ class DdrScheduler {
   DdrScheduler(const DdrSchedParams& p, const DdrTiming& t, const DdrGeometry& g, Listener* l);
 
   void push(const DdrTxn& t);
-  // Processes every grant, decision and refresh at cycles up to `now`.
-  void run(int64_t now);
+  // Processes every grant, decision and refresh at cycles up to `now`; returns next_event().
+  int64_t run(int64_t now);
   // The next cycle at which run() would do something (kNever when idle).
   int64_t next_event() const;
   bool idle() const;
