@@ -99,6 +99,7 @@ void TrafficGen::run() {
   const uint64_t region_bursts = p_.region_bytes / burst;
   std::uniform_real_distribution<double> u01(0, 1);
   std::uniform_int_distribution<uint64_t> ub(0, region_bursts - 1);
+  const bool random = p_.pattern == "random";
   auto cmp = [](const auto& a, const auto& b) { return a.first > b.first; };
   sc_time next_issue = sc_core::sc_time_stamp();
   const sc_time per_burst_rate =
@@ -120,7 +121,7 @@ void TrafficGen::run() {
           s = &x;
           break;
         }
-      uint64_t off = p_.pattern == "random" ? ub(rng_) * burst : seq_addr_;
+      uint64_t off = random ? ub(rng_) * burst : seq_addr_;
       seq_addr_ = (seq_addr_ + burst) % (region_bursts * burst);
       bool write = u01(rng_) >= p_.read_fraction;
       s->p.set_address(p_.base + off);
