@@ -82,7 +82,8 @@ static std::string hex(uint64_t v) {
 tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph,
                                        sc_time& d) {
   if (ph != tlm::BEGIN_REQ) return tlm::TLM_COMPLETED;
-  sc_time now = sc_core::sc_time_stamp() + d;
+  const sc_time ts = sc_core::sc_time_stamp();
+  sc_time now = ts + d;
   AxiExt a = axi_of(p);
   const uint64_t addr = p.get_address();
   const uint32_t len = p.get_data_length();
@@ -102,19 +103,19 @@ tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_pha
   }
   set_issued(&p, now);
   const bool w = p.is_write();
-  apply_releases(sc_core::sc_time_stamp());
+  apply_releases(ts);
   if (wave_) wave_->request(w, now, addr, a.beats, a.id);
   if ((w ? pend_wr_ : pend_rd_).empty() && fits(w, a.beats)) {
     sc_time up;
     if (forward(p, now, up)) {
-      d = up - sc_core::sc_time_stamp();  // relative to the caller's time
+      d = up - ts;  // relative to the caller's time
       ph = tlm::BEGIN_RESP;
       return tlm::TLM_COMPLETED;
     }
     return tlm::TLM_ACCEPTED;
   }
   (w ? pend_wr_ : pend_rd_).push_back(Pending{&p, now});
-  if (!releases_.empty()) release_ev_.notify(releases_.front().at - sc_core::sc_time_stamp());
+  if (!releases_.empty()) release_ev_.notify(releases_.front().at - ts);
   return tlm::TLM_ACCEPTED;
 }
 
