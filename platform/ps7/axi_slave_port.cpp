@@ -56,6 +56,18 @@ void AxiSlavePort::waves(tlm::tlm_generic_payload& p, F f) {
   if (e && e->wave) f(*e->wave);
 }
 
+// The bursts in flight are few (acceptance limits them): a short list beats a hash map.
+std::vector<std::pair<tlm::tlm_generic_payload*, sc_time>>::iterator AxiSlavePort::find_issued(
+    tlm::tlm_generic_payload* p) {
+  return std::find_if(issued_at_.begin(), issued_at_.end(), [p](const auto& e) { return e.first == p; });
+}
+
+void AxiSlavePort::set_issued(tlm::tlm_generic_payload* p, sc_time at) {
+  auto it = find_issued(p);
+  if (it != issued_at_.end()) it->second = at;
+  else issued_at_.emplace_back(p, at);
+}
+
 bool AxiSlavePort::fits(bool write, unsigned beats) const {
   if (write) return wr_out_ < p_.wr_accept && wr_fifo_used_ + beats <= p_.wr_fifo_beats;
   return rd_out_ < p_.rd_accept && rd_fifo_used_ + beats <= p_.rd_fifo_beats;
@@ -70,7 +82,8 @@ static std::string hex(uint64_t v) {
 tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph,
                                        sc_time& d) {
   if (ph != tlm::BEGIN_REQ) return tlm::TLM_COMPLETED;
-  sc_time now = sc_core::sc_time_stamp() + d;
+  const sc_time ts = sc_core::sc_time_stamp();
+  sc_time now = ts + d;
   AxiExt a = axi_of(p);
   const uint64_t addr = p.get_address();
   const uint32_t len = p.get_data_length();
@@ -88,19 +101,21 @@ tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_pha
     ph = tlm::BEGIN_RESP;
     return tlm::TLM_COMPLETED;
   }
-  issued_at_[&p] = now;
+  set_issued(&p, now);
   const bool w = p.is_write();
+  apply_releases(ts);
   if (wave_) wave_->request(w, now, addr, a.beats, a.id);
   if ((w ? pend_wr_ : pend_rd_).empty() && fits(w, a.beats)) {
     sc_time up;
     if (forward(p, now, up)) {
-      d = up - sc_core::sc_time_stamp();  // relative to the caller's time
+      d = up - ts;  // relative to the caller's time
       ph = tlm::BEGIN_RESP;
       return tlm::TLM_COMPLETED;
     }
     return tlm::TLM_ACCEPTED;
   }
   (w ? pend_wr_ : pend_rd_).push_back(Pending{&p, now});
+  if (!releases_.empty()) release_ev_.notify(releases_.front().at - ts);
   return tlm::TLM_ACCEPTED;
 }
 
@@ -150,7 +165,7 @@ sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, sc_time ddr_delay
     schedule_release(rd_chan_free_, false, a.beats);
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) { v.data(false, start, rd_chan_free_); });
   }
-  auto it = issued_at_.find(&p);
+  auto it = find_issued(&p);
   if (it != issued_at_.end()) {
     if (Timeline* tl = Timeline::active()) {
       if (tl_track_ == -2) {
@@ -173,9 +188,10 @@ sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, sc_time ddr_delay
     if (lat_hist_.empty()) lat_hist_.assign(kLatBins, 0);
     ++lat_hist_[std::min<uint64_t>(lat, kLatBins - 1)];
     ++lat_n_;
-    issued_at_.erase(it);
+    *it = issued_at_.back();
+    issued_at_.pop_back();
   }
-  TimeSeries::poll(now.to_seconds());
+  TimeSeries::poll(ft_.seconds(now));
   if (p.is_write()) {
     st_.write_bytes += p.get_data_length();
     ++st_.write_bursts;
@@ -195,7 +211,7 @@ tlm::tlm_sync_enum AxiSlavePort::nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_pha
 }
 
 void AxiSlavePort::respond(tlm::tlm_generic_payload& p, sc_time delay) {
-  auto it = blocking_.find(&p);
+  auto it = blocking_.empty() ? blocking_.end() : blocking_.find(&p);
   if (it != blocking_.end()) {
     it->second->delay = delay;
     it->second->ev.notify(SC_ZERO_TIME);
@@ -205,16 +221,22 @@ void AxiSlavePort::respond(tlm::tlm_generic_payload& p, sc_time delay) {
   s_axi->nb_transport_bw(p, ph, delay);
 }
 
+// Acceptance slots and FIFO space come back at their release times. Only a waiting burst (or
+// a waveform of the counts) needs a wake at those times; otherwise they are applied when the
+// next burst arrives.
+bool AxiSlavePort::release_wake_needed() const {
+  return tracing_ || !pend_rd_.empty() || !pend_wr_.empty();
+}
+
 void AxiSlavePort::schedule_release(sc_time at, bool write, unsigned beats) {
   releases_.push_back(Release{at, write, beats});
   std::push_heap(releases_.begin(), releases_.end(),
                  [](const Release& a, const Release& b) { return a.at > b.at; });
-  release_ev_.notify(at - sc_core::sc_time_stamp());
+  if (release_wake_needed()) release_ev_.notify(at - sc_core::sc_time_stamp());
 }
 
-void AxiSlavePort::release_proc() {
+void AxiSlavePort::apply_releases(sc_time now) {
   auto cmp = [](const Release& a, const Release& b) { return a.at > b.at; };
-  sc_time now = sc_core::sc_time_stamp();
   while (!releases_.empty() && releases_.front().at <= now) {
     Release r = releases_.front();
     std::pop_heap(releases_.begin(), releases_.end(), cmp);
@@ -227,6 +249,11 @@ void AxiSlavePort::release_proc() {
       rd_fifo_used_ -= r.beats;
     }
   }
+}
+
+void AxiSlavePort::release_proc() {
+  const sc_time now = sc_core::sc_time_stamp();
+  apply_releases(now);
   // Admit waiting bursts in order.
   for (bool w : {false, true}) {
     auto& q = w ? pend_wr_ : pend_rd_;
@@ -246,7 +273,7 @@ void AxiSlavePort::release_proc() {
       if (forward(*pd.p, start, up)) respond(*pd.p, up - now);
     }
   }
-  if (!releases_.empty()) release_ev_.notify(releases_.front().at - now);
+  if (!releases_.empty() && release_wake_needed()) release_ev_.notify(releases_.front().at - now);
 }
 
 void AxiSlavePort::b_transport(tlm::tlm_generic_payload& p, sc_time& d) {
@@ -272,6 +299,7 @@ void AxiSlavePort::trace(sc_core::sc_trace_file* tf) {
   // Plain members traced by reference: the VCD samples them at the end of every time step.
   sc_core::sc_trace(tf, rd_out_, std::string(name()) + ".rd_outstanding");
   sc_core::sc_trace(tf, wr_out_, std::string(name()) + ".wr_outstanding");
+  tracing_ = true;
   if (auto* w = dynamic_cast<VcdWriter*>(tf)) wave_ = std::make_unique<AxiWave>(*w, name(), period_);
 }
 

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <systemc>
@@ -16,6 +17,7 @@
 #include <tlm_utils/simple_target_socket.h>
 
 #include "platform/axi/axi_ext.h"
+#include "platform/sc/fast_time.h"
 
 namespace zvp {
 
@@ -96,17 +98,24 @@ class AxiSlavePort final : public sc_core::sc_module {
   sc_core::sc_time on_ddr_done(tlm::tlm_generic_payload& p, sc_core::sc_time ddr_delay);
   void respond(tlm::tlm_generic_payload& p, sc_core::sc_time delay);
   void release_proc();
+  void apply_releases(sc_core::sc_time now);
+  bool release_wake_needed() const;
   void schedule_release(sc_core::sc_time at, bool write, unsigned beats);
 
   SlavePortParams p_;
   sc_core::sc_time period_;
+  FastTime ft_;
   unsigned rd_out_ = 0, wr_out_ = 0, rd_fifo_used_ = 0, wr_fifo_used_ = 0;
   sc_core::sc_time rd_chan_free_, wr_chan_free_;
   std::deque<Pending> pend_rd_, pend_wr_;
-  std::unordered_map<tlm::tlm_generic_payload*, sc_core::sc_time> issued_at_;
+  std::vector<std::pair<tlm::tlm_generic_payload*, sc_core::sc_time>> issued_at_;  // in flight
+  std::vector<std::pair<tlm::tlm_generic_payload*, sc_core::sc_time>>::iterator find_issued(
+      tlm::tlm_generic_payload* p);
+  void set_issued(tlm::tlm_generic_payload* p, sc_core::sc_time at);
   std::unordered_map<tlm::tlm_generic_payload*, Waiter*> blocking_;
   std::vector<Release> releases_;  // min-heap by time
   sc_core::sc_event release_ev_;
+  bool tracing_ = false;  // the outstanding counts are in a waveform: keep them current
   Stats st_;
   int tl_track_ = -2, tl_track_w_ = -2;  // timeline tracks of reads / writes (-2: not asked yet)
   std::unique_ptr<AxiWave> wave_;        // the port's AXI channels in the VCD

@@ -55,16 +55,27 @@ void TrafficGen::complete_at(Slot* s, sc_time at) {
   done_heap_.emplace_back(at, s);
   auto cmp = [](const auto& a, const auto& b) { return a.first > b.first; };
   std::push_heap(done_heap_.begin(), done_heap_.end(), cmp);
-  resp_ev_.notify(SC_ZERO_TIME);
+  const sc_time now = sc_core::sc_time_stamp();
+  // The blocked time is counted in pieces cut at every response.
+  if (waiting_ && wait_blocked_) {
+    blocked_ps += ps_between(wait_from_, now);
+    wait_from_ = now;
+  }
+  // One wake at the earliest completion (an earlier pending notification stays).
+  wake_ev_.notify(at > now ? at - now : SC_ZERO_TIME);
+}
+
+uint64_t TrafficGen::ps_between(sc_time from, sc_time to) const {
+  return static_cast<uint64_t>(ft_.seconds(to - from) * 1e12 + 0.5);
 }
 
 void TrafficGen::retire(Slot* s) {
   sc_time now = sc_core::sc_time_stamp();
-  uint64_t lat = static_cast<uint64_t>((now - s->issued).to_seconds() * 1e12 + 0.5);
+  uint64_t lat = ps_between(s->issued, now);
   latency_ps_sum += lat;
   latency_ps_min = std::min(latency_ps_min, lat);
   latency_ps_max = std::max(latency_ps_max, lat);
-  wait_ps += static_cast<uint64_t>(s->ext->wait_time.to_seconds() * 1e12 + 0.5);
+  wait_ps += static_cast<uint64_t>(ft_.seconds(s->ext->wait_time) * 1e12 + 0.5);
   if (s->p.get_response_status() != tlm::TLM_OK_RESPONSE) ++errors;
   else bytes_ += s->p.get_data_length();
   s->busy = false;
@@ -74,7 +85,10 @@ void TrafficGen::retire(Slot* s) {
 tlm::tlm_sync_enum TrafficGen::nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time& d) {
   if (ph == tlm::BEGIN_RESP) {
     for (auto& s : slots_)
-      if (&s.p == &p) complete_at(&s, sc_core::sc_time_stamp() + d);
+      if (&s.p == &p) {
+        complete_at(&s, sc_core::sc_time_stamp() + d);
+        break;
+      }
   }
   return tlm::TLM_COMPLETED;
 }
@@ -85,6 +99,7 @@ void TrafficGen::run() {
   const uint64_t region_bursts = p_.region_bytes / burst;
   std::uniform_real_distribution<double> u01(0, 1);
   std::uniform_int_distribution<uint64_t> ub(0, region_bursts - 1);
+  const bool random = p_.pattern == "random";
   auto cmp = [](const auto& a, const auto& b) { return a.first > b.first; };
   sc_time next_issue = sc_core::sc_time_stamp();
   const sc_time per_burst_rate =
@@ -106,7 +121,7 @@ void TrafficGen::run() {
           s = &x;
           break;
         }
-      uint64_t off = p_.pattern == "random" ? ub(rng_) * burst : seq_addr_;
+      uint64_t off = random ? ub(rng_) * burst : seq_addr_;
       seq_addr_ = (seq_addr_ + burst) % (region_bursts * burst);
       bool write = u01(rng_) >= p_.read_fraction;
       s->p.set_address(p_.base + off);
@@ -130,9 +145,10 @@ void TrafficGen::run() {
       if (m_axi->nb_transport_fw(s->p, ph, d) == tlm::TLM_COMPLETED) complete_at(s, now + d);
       continue;
     }
-    // Sleep until the next completion, the next issue slot, or a new response.
-    sc_time wake = sc_core::SC_ZERO_TIME;
+    // Sleep until the next completion, the next issue slot, or an earlier completion that a
+    // response announces (complete_at).
     bool have = false;
+    sc_time wake;
     if (!done_heap_.empty()) {
       wake = done_heap_.front().first;
       have = true;
@@ -141,10 +157,13 @@ void TrafficGen::run() {
       wake = next_issue;
       have = true;
     }
-    const bool blocked = issued_bytes_ < p_.total_bytes && in_flight_ >= p_.outstanding;
-    if (have) wait(wake - now, resp_ev_);
-    else wait(resp_ev_);
-    if (blocked) blocked_ps += static_cast<uint64_t>((sc_core::sc_time_stamp() - now).to_seconds() * 1e12 + 0.5);
+    if (have) wake_ev_.notify(wake - now);
+    waiting_ = true;
+    wait_blocked_ = issued_bytes_ < p_.total_bytes && in_flight_ >= p_.outstanding;
+    wait_from_ = now;
+    wait(wake_ev_);
+    waiting_ = false;
+    if (wait_blocked_) blocked_ps += ps_between(wait_from_, sc_core::sc_time_stamp());
   }
   done_ = true;
   finish_ = sc_core::sc_time_stamp();

@@ -1,0 +1,50 @@
+// Two SystemC time conversions for the per-burst paths of the bus and DDR models, computed
+// inline: equal to the last bit to sc_time(v, SC_PS) and sc_time::to_seconds() (the kernel
+// scales by the time resolution the same way), without a call into the kernel and its context
+// look-up at every use. The time resolution is read once, at construction (after
+// sc_set_time_resolution). tests/platform/test_fast_time.cpp checks the equality.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include <systemc>
+
+namespace zvp {
+
+class FastTime {
+ public:
+  FastTime()
+      : res_fs_(static_cast<double>(std::llround(sc_core::sc_get_time_resolution().to_seconds() * 1e15))),
+        ps_scale_(1e3 / res_fs_) {}
+
+  // sc_core::sc_time(v, sc_core::SC_PS)
+  sc_core::sc_time ps(double v) const {
+    if (v == 0) return sc_core::SC_ZERO_TIME;
+    double scaled = v * ps_scale_;
+    separate_rounding(scaled);  // the kernel rounds the product, then the sum
+    const double tmp = scaled + 0.5;
+    return sc_core::sc_time::from_value(static_cast<uint64_t>(static_cast<int64_t>(tmp)));
+  }
+  // t.to_seconds()
+  double seconds(const sc_core::sc_time& t) const {
+    return static_cast<double>(t.value()) * res_fs_ * 1e-15;
+  }
+
+ private:
+  // Keeps the compiler from fusing a multiply and the following add into one rounding.
+  static void separate_rounding(double& x) {
+#if defined(__x86_64__) || defined(__i386__)
+    asm("" : "+x"(x));
+#elif defined(__aarch64__)
+    asm("" : "+w"(x));
+#else
+    volatile double v = x;
+    x = v;
+#endif
+  }
+
+  double res_fs_;    // time resolution in femtoseconds
+  double ps_scale_;  // resolution units per picosecond
+};
+
+}  // namespace zvp
