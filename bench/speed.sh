@@ -15,7 +15,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 # JSON value of a flat metric key ("metrics" object of the scenario report).
-metric() { grep -o "\"$2\": [-0-9.e+]*" "$1" | head -1 | sed 's/.*: //'; }
+metric() { grep -o "\"$2\": [-0-9][-0-9.e+]*" "$1" | head -1 | sed 's/.*: //'; }
 now() { date +%s.%N; }
 median() { sort -g | awk '{v[NR]=$1} END {print (NR % 2) ? v[(NR+1)/2] : (v[NR/2]+v[NR/2+1])/2}'; }
 
