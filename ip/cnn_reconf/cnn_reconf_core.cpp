@@ -251,6 +251,12 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
     const unsigned n = b / len, rem = b % len, st = rem / tm_, m = rem % tm_;
     kdest_[b] = static_cast<uint16_t>(n * bank_slots_ + wdest_[m * kk_ + st]);
   }
+  dot_len_ = (len + 15) / 16 * 16;
+  kdot_dest_.assign(k_block_bytes_, 0);
+  for (unsigned b = 0; b < k_block_bytes_; ++b)
+    kdot_dest_[b] = static_cast<uint16_t>(b / len * dot_len_ + b % len);
+  wdot_.assign(dot_len_, 0);
+  for (auto& bank : kdot_) bank.assign(static_cast<size_t>(cfg_.t_n) * dot_len_, 0);
   for (auto& bank : kbank_) std::fill(bank.begin(), bank.end(), int16_t{0});
   kbank_full_[0] = kbank_full_[1] = false;
   kl_step_ = kl_bytes_ = 0;
@@ -298,9 +304,13 @@ void CnnReconfCore::load_kernels() {
   if (!kin_.try_pop(b)) return;
   ++kernel_beats;
   int16_t* dst = kbank_[bank].data();
+  int16_t* dot = kdot_[bank].data();
   const unsigned n = std::min(8u, k_block_bytes_ - kl_bytes_);
-  for (unsigned i = 0; i < n; ++i)
-    dst[kdest_[kl_bytes_ + i]] = static_cast<int8_t>(b.data[0] >> (8 * i));
+  for (unsigned i = 0; i < n; ++i) {
+    const int16_t v = static_cast<int8_t>(b.data[0] >> (8 * i));
+    dst[kdest_[kl_bytes_ + i]] = v;
+    dot[kdot_dest_[kl_bytes_ + i]] = v;
+  }
   kl_bytes_ += 8;
   if (kl_bytes_ >= k_block_bytes_) {
     kbank_full_[bank] = true;
@@ -375,15 +385,37 @@ void CnnReconfCore::advance_window_pointer() {
 }
 
 void CnnReconfCore::issue_window(uint64_t cycle) {
-  const unsigned k = lp_.k, tm = tm_, line = k * tm;
   const int st = static_cast<int>(lp_.stride), pd = static_cast<int>(lp_.pad);
-  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  const int w = static_cast<int>(lp_.w);
   const int y0 = static_cast<int>(wr_) * st - pd, x0 = static_cast<int>(wc_) * st - pd;
-  const int j = std::min(x0 + static_cast<int>(k) - 1, w - 1);
-  const unsigned mv = (ws_ % mgs_ == mgs_ - 1) ? m_last_ : tm;
-  // Window values from the RegArray: line K-1-s holds window row s, word j-x holds column x.
-  // Recognize-borders masking: rows/columns outside the ifmap (padding, or the neighbouring
-  // frame) and ifmaps beyond M read as zero.
+  const int j = std::min(x0 + static_cast<int>(lp_.k) - 1, w - 1);
+  const unsigned mv = (ws_ % mgs_ == mgs_ - 1) ? m_last_ : tm_;
+  int32_t* out = &val_a_[static_cast<size_t>(head_a_) * cfg_.t_n * cms_];
+  if (cfg_.netlist_eval)
+    convmac_window(y0, x0, j, mv, out);
+  else
+    dot_window(y0, x0, j, mv, out);
+  Token& t = ring_a_[head_a_];
+  t.valid = true;
+  t.step = ws_;
+  t.r = wr_;
+  t.c = wc_;
+  t.cycle = cycle;
+  if (!first_win_taken_) {
+    first_win_taken_ = true;
+    first_win_cycle_ = cycle;
+  }
+  ++windows;
+  macs += uint64_t{tm_} * kk_ * cfg_.t_n;
+  advance_window_pointer();
+}
+
+// Window values from the RegArray: line K-1-s holds window row s, word j-x holds column x.
+// Recognize-borders masking: rows/columns outside the ifmap (padding, or the neighbouring frame)
+// and ifmaps beyond M read as zero.
+void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out) {
+  const unsigned k = lp_.k, tm = tm_, line = k * tm;
+  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
   std::fill(win_.begin(), win_.end(), int16_t{0});
   for (unsigned s = 0; s < k; ++s) {
     const int y = y0 + static_cast<int>(s);
@@ -399,37 +431,44 @@ void CnnReconfCore::issue_window(uint64_t cycle) {
   }
   // T_N CEs x ConvMACs.
   const int16_t* bank = kbank_[ws_ & 1].data();
-  int32_t* out = &val_a_[static_cast<size_t>(head_a_) * cfg_.t_n * cms_];
   for (unsigned n = 0; n < cfg_.t_n; ++n) {
     const int16_t* cf = bank + n * bank_slots_;
     for (unsigned c = 0; c < cms_; ++c) {
-      int32_t acc = 0;
-      if (c < segs_) {
-        if (cfg_.netlist_eval) {
-          acc = static_cast<int32_t>(
-              netlists_[c].evaluate(&win_[c * cr::kSlotStride], cf + c * cr::kSlotStride));
-        } else {
-          const int16_t* a = &win_[c * cr::kSlotStride];
-          const int16_t* b = cf + c * cr::kSlotStride;
-          for (unsigned u = 0; u < cr::kSlotStride; ++u) acc += int32_t{a[u]} * b[u];
-        }
-      }
-      out[n * cms_ + c] = acc;
+      out[n * cms_ + c] =
+          c < segs_ ? static_cast<int32_t>(netlists_[c].evaluate(&win_[c * cr::kSlotStride],
+                                                                 cf + c * cr::kSlotStride))
+                    : 0;
     }
   }
-  Token& t = ring_a_[head_a_];
-  t.valid = true;
-  t.step = ws_;
-  t.r = wr_;
-  t.c = wc_;
-  t.cycle = cycle;
-  if (!first_win_taken_) {
-    first_win_taken_ = true;
-    first_win_cycle_ = cycle;
+}
+
+// The same masking as convmac_window; each CE's total in its first ConvMAC output (the sums are
+// exact in 32 bits: at most 100 products of an 8-bit value and an 8-bit coefficient).
+void CnnReconfCore::dot_window(int y0, int x0, int j, unsigned mv, int32_t* out) {
+  const unsigned k = lp_.k, tm = tm_, line = k * tm, len = dot_len_;
+  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  int16_t* win = wdot_.data();
+  std::fill_n(win, len, int16_t{0});
+  for (unsigned s = 0; s < k; ++s) {
+    const int y = y0 + static_cast<int>(s);
+    if (y < 0 || y >= h) continue;
+    const uint8_t* lbase = &ra_[(k - 1 - s) * line];
+    for (unsigned t = 0; t < k; ++t) {
+      const int x = x0 + static_cast<int>(t);
+      if (x < 0 || x >= w) continue;
+      const uint8_t* src = lbase + (j - x) * tm;
+      int16_t* dst = win + (s * k + t) * tm;
+      for (unsigned m = 0; m < mv; ++m) dst[m] = src[m];
+    }
   }
-  ++windows;
-  macs += uint64_t{tm_} * kk_ * cfg_.t_n;
-  advance_window_pointer();
+  const int16_t* bank = kdot_[ws_ & 1].data();
+  std::fill_n(out, cfg_.t_n * cms_, int32_t{0});
+  for (unsigned n = 0; n < cfg_.t_n; ++n) {
+    const int16_t* cf = bank + static_cast<size_t>(n) * len;
+    int32_t acc = 0;
+    for (unsigned i = 0; i < len; ++i) acc += int32_t{win[i]} * cf[i];
+    out[n * cms_] = acc;
+  }
 }
 
 void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, unsigned ng) {

@@ -167,6 +167,10 @@ class CnnReconfCore final : public Tickable {
   bool next_position(uint8_t* dst);  // ifmap unpacker; false when no beat is available
   void shift(const uint8_t* pos);
   void issue_window(uint64_t cycle);
+  // The T_N CE totals of the window at (y0, x0), newest column j, mv ifmaps valid, into `out`
+  // (T_N x ConvMACs): through the ConvMAC slots (netlist_eval) or as dense dot products.
+  void convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out);
+  void dot_window(int y0, int x0, int j, unsigned mv, int32_t* out);
   void advance_window_pointer();
   uint64_t window_need() const;
   void pipeline_exit(uint64_t cycle);
@@ -213,6 +217,14 @@ class CnnReconfCore final : public Tickable {
   std::vector<uint16_t> kdest_;  // byte of the stream block (n, s, t, m order) -> bank index
   std::vector<uint16_t> wdest_;  // window index m*K*K + s*K + t -> slot index
   std::vector<cnn_reconf::ConvMacNetlist> netlists_;
+  // Dot-product evaluation (netlist_eval off). Only a CE's total, the sum of its ConvMACs, leaves
+  // the ConvMAC stage, so the window and each CE's coefficients are dense vectors in the kernel
+  // stream's order (s, t, m; m fastest) padded with zeros to dot_len_ (a multiple of 16): one
+  // contiguous copy per window column and a dot product the compiler vectorises.
+  std::vector<int16_t> wdot_;
+  std::vector<int16_t> kdot_[2];       // [T_N][dot_len_]
+  std::vector<uint16_t> kdot_dest_;    // byte of the stream block -> kdot_ index
+  unsigned dot_len_ = 0;
 
   // Pipeline: ConvMAC stage (lat_cm_) then final chain + Ofmaps store + ReLU (lat_tail_).
   unsigned lat_cm_ = 0, lat_tail_ = 0, head_a_ = 0, head_b_ = 0;
