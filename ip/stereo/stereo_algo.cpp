@@ -153,9 +153,8 @@ std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right,
   const int wn = 2 * s + 1;
   std::vector<unsigned> w_ref(static_cast<size_t>(wn) * wn);
   std::vector<long> q_of(w_ref.size());
+  std::vector<uint64_t> num(dr), den(dr);
   for (long j = 0; j < n_pix; ++j) {
-    uint64_t best = 0;
-    int best_dd = 0;
     // The reference window's weights do not depend on the disparity.
     const int centre_ref = pad_l[pad + j];
     for (int dy = -s, i = 0; dy <= s; ++dy)
@@ -163,17 +162,24 @@ std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right,
         q_of[i] = j + dy * m + dx;
         w_ref[i] = weight[std::abs(pad_l[pad + q_of[i]] - centre_ref)];
       }
-    for (int dd = 0; dd < dr; ++dd) {
-      const int d = dmin + dd;
-      const int centre_cand = pad_r[pad + j - d];
-      uint64_t num = 0, den = 0;
-      for (size_t i = 0; i < w_ref.size(); ++i) {
-        const long q = q_of[i];
-        const unsigned w_cand = weight[std::abs(pad_r[pad + q - d] - centre_cand)];
-        num += static_cast<uint64_t>(w_ref[i]) * w_cand * mc[(q - q_lo) * dr + dd];
-        den += static_cast<uint64_t>(w_ref[i]) * w_cand;
+    // Sums over the window for every disparity at once (the costs of one position are adjacent).
+    std::fill(num.begin(), num.end(), uint64_t{0});
+    std::fill(den.begin(), den.end(), uint64_t{0});
+    for (size_t i = 0; i < w_ref.size(); ++i) {
+      const long q = q_of[i];
+      const uint32_t* mc_q = &mc[(q - q_lo) * dr];
+      for (int dd = 0; dd < dr; ++dd) {
+        const int d = dmin + dd;
+        const unsigned w_cand = weight[std::abs(pad_r[pad + q - d] - pad_r[pad + j - d])];
+        const uint64_t ww = static_cast<uint64_t>(w_ref[i]) * w_cand;
+        num[dd] += ww * mc_q[dd];
+        den[dd] += ww;
       }
-      const uint64_t diss = stereo_ufixed_div(num, den, int_bits, p.diss_frac_bits);
+    }
+    uint64_t best = 0;
+    int best_dd = 0;
+    for (int dd = 0; dd < dr; ++dd) {
+      const uint64_t diss = stereo_ufixed_div(num[dd], den[dd], int_bits, p.diss_frac_bits);
       if (dd == 0 || diss < best) {
         best = diss;
         best_dd = dd;

@@ -210,8 +210,13 @@ void StereoApp::check(Hal& hal, unsigned k, const std::vector<uint8_t>& refined_
   std::vector<uint8_t> l(n), r(n);
   hal.read_ddr(rect_l(k), l.data(), n);
   hal.read_ddr(rect_r(k), r.data(), n);
-  std::vector<uint32_t> score;
-  const auto gold = stereo_disparity(l.data(), r.data(), p_.w, p_.h, p_.algo, &score);
+  if (gold_.empty() || l != gold_l_ || r != gold_r_) {
+    gold_ = stereo_disparity(l.data(), r.data(), p_.w, p_.h, p_.algo, &gold_score_);
+    gold_l_ = std::move(l);
+    gold_r_ = std::move(r);
+  }
+  const std::vector<uint8_t>& gold = gold_;
+  const std::vector<uint32_t>& score = gold_score_;
   if (scored()) {
     std::vector<uint32_t> d(n);
     hal.read_ddr(disp(k), d.data(), disp_bytes());

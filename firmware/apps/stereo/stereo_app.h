@@ -108,6 +108,9 @@ class StereoApp {
   AxiTimerDriver tmr_;
   StereoDriver acc_;
   std::vector<uint8_t> last_filled_;
+  // The golden map of the last rectified pair checked (a later frame of the same pair reuses it).
+  std::vector<uint8_t> gold_l_, gold_r_, gold_;
+  std::vector<uint32_t> gold_score_;
   std::vector<uint32_t> disp_start_;
   volatile unsigned out_done_ = 0;
   std::vector<uint32_t> out_done_at_;
