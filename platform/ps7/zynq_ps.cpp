@@ -103,7 +103,8 @@ sc_core::sc_time ZynqPs::lookahead(unsigned port) const {
 }
 
 void ZynqPs::attach_domain(ClockDomain& dom) {
-  dom.set_input_horizon([this] { return cpu.mmio_horizon(); });
+  // The CPU's bound changes only when its own processes run or time advances.
+  dom.set_input_horizon([this] { return cpu.mmio_horizon(); }, true);
 }
 
 void ZynqPs::register_stats(StatsRegistry& reg) const {

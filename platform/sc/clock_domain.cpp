@@ -227,6 +227,7 @@ void ClockDomain::sync_to(uint64_t c) {
   const sc_time now = sc_core::sc_time_stamp();
   if (tc > now) {
     wait(tc - now);
+    ++waits_;
     ++syncs;
   }
   last_sync_cycle_ = c;
@@ -262,10 +263,12 @@ void ClockDomain::run() {
       const sc_time tc = time_of(c);
       if (tc > now) {
         wait(tc - now);
+        ++waits_;
         ++syncs;
         last_sync_cycle_ = c;
       } else {
         wait(barrier_ev_);
+        ++waits_;
       }
       continue;
     }
@@ -279,6 +282,7 @@ void ClockDomain::run() {
       }
       sleeping_ = true;
       wait(wake_ev_);
+      ++waits_;
       sleeping_ = false;
       uint64_t cn = cycle_at(sc_core::sc_time_stamp());
       if (cn > eng_.cycle()) {
@@ -305,7 +309,7 @@ void ClockDomain::run() {
       if (bounded) target = std::min(target, cycle_at(horizon));
       // Nor past the earliest cycle an input from outside (a register access, a beat through a
       // clock converter) could take effect in: the jump cannot be undone once the input shows.
-      for (const auto& h : horizons_) target = std::min(target, cycle_at(h()));
+      for (auto& h : horizons_) target = std::min(target, cycle_at(horizon_of(h)));
       if (target != kNever && target > c) {
         skipped_cycles += target - c;
         eng_.set_cycle(target);
@@ -315,9 +319,10 @@ void ClockDomain::run() {
     const sc_time tc = time_of(c);
     if (tc > now) {
       bool need = tracing_ || c - last_sync_cycle_ >= quantum_ || (bounded && tc >= horizon);
-      for (size_t i = 0; !need && i < horizons_.size(); ++i) need = tc >= horizons_[i]();
+      for (size_t i = 0; !need && i < horizons_.size(); ++i) need = tc >= horizon_of(horizons_[i]);
       if (need) {
         wait(tc - now);
+        ++waits_;
         ++syncs;
         last_sync_cycle_ = c;
         continue;

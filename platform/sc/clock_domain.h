@@ -135,9 +135,16 @@ class ClockDomain final : public sc_core::sc_module {
   void release_barrier(uint64_t cycle);
   // Earliest time an access from outside (MMIO) could arrive: the domain never runs ahead of
   // it. Without one, the domain runs ahead freely (bounded by the quantum).
-  void set_input_horizon(std::function<sc_core::sc_time()> f) { add_horizon(std::move(f)); }
+  // `stable`: the bound depends only on the kernel time and on processes other than this
+  // domain's, so it cannot change while the domain steps without waiting; it is then evaluated
+  // once per wait instead of once per cycle.
+  void set_input_horizon(std::function<sc_core::sc_time()> f, bool stable = false) {
+    add_horizon(std::move(f), stable);
+  }
   // Any bound of that kind (e.g. a clock converter's: the other domain's progress).
-  void add_horizon(std::function<sc_core::sc_time()> f) { horizons_.push_back(std::move(f)); }
+  void add_horizon(std::function<sc_core::sc_time()> f, bool stable = false) {
+    horizons_.push_back(Horizon{std::move(f), stable, sc_core::SC_ZERO_TIME, 0});
+  }
   // Schedules a re-evaluation at time t (an input becomes visible then).
   void wake_at(const sc_core::sc_time& t);
   // The time up to which this domain has simulated (the kernel time while it sleeps).
@@ -171,7 +178,22 @@ class ClockDomain final : public sc_core::sc_module {
   std::vector<std::function<void(uint64_t)>> cycle_hooks_;
   sc_core::sc_event wake_ev_, barrier_ev_;
   std::multiset<uint64_t> barriers_;
-  std::vector<std::function<sc_core::sc_time()>> horizons_;
+  struct Horizon {
+    std::function<sc_core::sc_time()> fn;
+    bool stable;
+    sc_core::sc_time value;  // of a stable bound, at wait number `epoch` (0: none yet)
+    uint64_t epoch;
+  };
+  sc_core::sc_time horizon_of(Horizon& h) {
+    if (!h.stable) return h.fn();
+    if (h.epoch != waits_) {
+      h.value = h.fn();
+      h.epoch = waits_;
+    }
+    return h.value;
+  }
+  std::vector<Horizon> horizons_;
+  uint64_t waits_ = 1;  // the domain's waits so far (+1): a stable bound's epoch
   bool sleeping_ = false;
   bool tick_once_ = false;
   uint64_t last_sync_cycle_ = 0;
