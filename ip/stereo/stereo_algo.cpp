@@ -151,27 +151,36 @@ std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right,
   std::vector<uint8_t> disp(n_pix);
   if (score) score->assign(n_pix, 0);
   const int wn = 2 * s + 1;
-  std::vector<unsigned> w_ref(static_cast<size_t>(wn) * wn);
-  std::vector<long> q_of(w_ref.size());
+  const size_t n_off = static_cast<size_t>(wn) * wn;
+  std::vector<long> off(n_off);  // window position i = (dy + s) * wn + (dx + s)
+  for (int dy = -s, i = 0; dy <= s; ++dy)
+    for (int dx = -s; dx <= s; ++dx, ++i) off[i] = dy * m + dx;
+  // w(Q, C) of the candidate window centred at padded index u, position i: a function of u and
+  // i only (pad_r[u + off[i]] against pad_r[u]), so it is tabulated once, position-major.
+  const long n_all = n_pix + 2 * pad;
+  std::vector<uint8_t> w_cand(n_off * n_all, 0);
+  for (size_t i = 0; i < n_off; ++i)
+    for (long u = c_w; u < n_all - c_w; ++u)
+      w_cand[i * n_all + u] =
+          static_cast<uint8_t>(weight[std::abs(pad_r[u + off[i]] - pad_r[u])]);
+  std::vector<unsigned> w_ref(n_off);
   std::vector<uint64_t> num(dr), den(dr);
   for (long j = 0; j < n_pix; ++j) {
     // The reference window's weights do not depend on the disparity.
     const int centre_ref = pad_l[pad + j];
-    for (int dy = -s, i = 0; dy <= s; ++dy)
-      for (int dx = -s; dx <= s; ++dx, ++i) {
-        q_of[i] = j + dy * m + dx;
-        w_ref[i] = weight[std::abs(pad_l[pad + q_of[i]] - centre_ref)];
-      }
-    // Sums over the window for every disparity at once (the costs of one position are adjacent).
+    for (size_t i = 0; i < n_off; ++i)
+      w_ref[i] = weight[std::abs(pad_l[pad + j + off[i]] - centre_ref)];
+    // Sums over the window for every disparity at once (the costs of one position are adjacent;
+    // the candidate of disparity dmin + dd is centred at j - dmin - dd).
     std::fill(num.begin(), num.end(), uint64_t{0});
     std::fill(den.begin(), den.end(), uint64_t{0});
-    for (size_t i = 0; i < w_ref.size(); ++i) {
-      const long q = q_of[i];
-      const uint32_t* mc_q = &mc[(q - q_lo) * dr];
+    for (size_t i = 0; i < n_off; ++i) {
+      if (w_ref[i] == 0) continue;  // adds nothing
+      const uint32_t* mc_q = &mc[(j + off[i] - q_lo) * dr];
+      const uint8_t* wc = &w_cand[i * n_all + pad + j - dmin];
+      const uint64_t wr = w_ref[i];
       for (int dd = 0; dd < dr; ++dd) {
-        const int d = dmin + dd;
-        const unsigned w_cand = weight[std::abs(pad_r[pad + q - d] - pad_r[pad + j - d])];
-        const uint64_t ww = static_cast<uint64_t>(w_ref[i]) * w_cand;
+        const uint64_t ww = wr * wc[-dd];
         num[dd] += ww * mc_q[dd];
         den[dd] += ww;
       }
