@@ -37,6 +37,13 @@ if(ZVP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Code for the build machine's own processor (wider vectors where it has them): faster, but the
+# binaries may not run on another x86-64 machine. Simulated numbers do not depend on it.
+option(ZVP_NATIVE "Compile for the build machine's processor (-march=native)" OFF)
+if(ZVP_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
 include(cmake/Deps.cmake)
 
 option(ZVP_BUILD_TESTS "Build the test suite" ON)
