@@ -18,7 +18,6 @@
 #include "firmware/apps/cca/cca1s_app.h"
 #include "ip/cca_onescan/cca_onescan.h"
 #include "ip/cca_onescan/cca_onescan_model.h"
-#include "platform/sc/elab_checks.h"
 #include "platform/sim/stats.h"
 #include "scenarios/common/cca_scenario.h"
 
@@ -85,8 +84,9 @@ class Cca1sScenario final : public CcaScenario {
           f[size_t(r) * w + col] = x;
         }
     }).px;
-    check_dram_holds(c, p_.res.at(frames_.size(), p_.stride), sys_->zynq().ddr.size_bytes,
-                     "the binary frames and result records");
+    const unsigned nf = static_cast<unsigned>(frames_.size());
+    sys_->declare_dram_region("the binary frames", p_.bin.base, p_.bin.at(nf, p_.stride) - p_.bin.base, "", {p_.dma});
+    sys_->declare_dram_region("the result records", p_.res.base, p_.res.at(nf, p_.stride) - p_.res.base, "", {p_.dma});
     clock_mhz_ = sys_->clock_mhz(sys_->clock_of(p_.cca));
     sys_->register_stats(env.stats);
     env.ref_clock_mhz = clock_mhz_;

@@ -20,7 +20,6 @@
 #include "ip/axi_dma/axi_dma.h"
 #include "ip/cca_2dtable/cca_2dtable.h"
 #include "ip/cca_2dtable/cca_2dtable_golden.h"
-#include "platform/sc/elab_checks.h"
 #include "platform/sim/stats.h"
 #include "scenarios/common/cca_scenario.h"
 
@@ -83,8 +82,13 @@ class Cca2dScenario final : public CcaScenario {
           return make_collision_chain_frame(w, h, L);
         });
     frames_ = std::move(fr.px);
-    check_dram_holds(c, p_.tru.at(frames_.size(), p_.stride), sys_->zynq().ddr.size_bytes,
-                     "the binary, provisional and final label frames");
+    const unsigned nf = static_cast<unsigned>(frames_.size());
+    auto declare = [&](const char* what, const fw::FrameRegion& r, const std::vector<std::string>& dmas) {
+      sys_->declare_dram_region(what, r.base, r.at(nf, p_.stride) - r.base, "", dmas);
+    };
+    declare("the binary frames", p_.bin, {p_.dma0});
+    declare("the provisional label frames", p_.prov, {p_.dma0, p_.dma1});
+    declare("the final label frames", p_.tru, {p_.dma1});
     names_ = std::move(fr.names);
     const std::string ck = sys_->clock_of(p_.cca);
     clock_mhz_ = sys_->clock_mhz(ck);

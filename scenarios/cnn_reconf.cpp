@@ -94,8 +94,12 @@ class CnnReconfScenario final : public Scenario {
     // DMA0's S2MM stream carries one byte per CE: 8 x T_N bits, a power of two.
     if (acc_.t_n & (acc_.t_n - 1)) c.fail("accel.t_n", "accepted 1, 2, 4 or 8 (DMA0's S2MM stream of 8 x T_N bits)");
     const std::string net = c.get_string("net.network", "vgg16", {"vgg16", "vggs", "custom"}, "VGG-16, VGG-S, or the layers of net.layers");
-    const std::string spec = c.get_string("net.layers", "16x16x8-8k3", {}, "custom network: HxWxM-NkK[sS][pP][m],... (m = 2x2 max pooling)");
+    const char* const kLayers = "16x16x8-8k3";
+    const std::string spec = c.get_string("net.layers", kLayers, {}, "custom network: HxWxM-NkK[sS][pP][m],... (m = 2x2 max pooling)");
     auto& L = a_.layers;
+    // A network of its own ignores net.layers: a value other than the default is a mistake.
+    if (net != "custom" && spec != kLayers)
+      c.fail("net.layers", "only with net.network = custom (net.network = " + net + " has its own layers)");
     L = net == "vgg16" ? from_net(cr::vgg16()) : net == "vggs" ? from_net(cr::vgg_s()) : parse_layers(c, "net.layers", spec);
     const unsigned nconv = static_cast<unsigned>(c.get_int("net.conv_layers", 0, 0, 1000, "run only the first N CONV layers (0 = all)"));
     if (nconv > L.size()) c.fail("net.conv_layers", "more than the network's " + std::to_string(L.size()) + " layers");
@@ -147,7 +151,7 @@ class CnnReconfScenario final : public Scenario {
     for (const NetEntry& e : L) kb += (uint64_t{e.l.steps(acc_)} * cr::kernel_step_beats(e.l, acc_) * 8 + 4095) & ~4095ull;
     if (a_.kern_base + kb > 0x30000000)  // the CPU cost model's traffic region starts there
       c.fail("net.layers", "feature maps and weights need more than 768 MB of DRAM");
-    check_dram_holds(c, a_.kern_base + kb, sys_->zynq().ddr.size_bytes, "the feature maps and weights");
+    sys_->declare_dram_region("the feature maps and weights", a_.buf[0], a_.kern_base + kb - a_.buf[0]);
     for (const NetEntry& e : L)
       if (fr::ifmap_bytes(e.l, acc_) >= (1u << dc.length_width_bits))
         c.fail("dma0.length_width_bits", "layer " + e.name + " streams " + std::to_string(fr::ifmap_bytes(e.l, acc_)) +

@@ -38,7 +38,11 @@ class CnnVgg16 final : public Scenario {
     if (acc_.t_n > acc_.t_m)
       c.fail("accel.t_n", "at most T_M = " + std::to_string(acc_.t_m) + ": one 32-bit S2MM stream per ifmap DMA (T_N/2 <= T_M/2)");
     const std::string net = c.get_string("net.network", "vgg16", {"vgg16", "custom"}, "VGG-16, or the layers of net.layers");
-    const std::string spec = c.get_string("net.layers", "16x16x16-8p", {}, "custom network: HxWxM-N[p],... (p = 2x2 max pooling)");
+    const char* const kLayers = "16x16x16-8p";
+    const std::string spec = c.get_string("net.layers", kLayers, {}, "custom network: HxWxM-N[p],... (p = 2x2 max pooling)");
+    // A network of its own ignores net.layers: a value other than the default is a mistake.
+    if (net != "custom" && spec != kLayers)
+      c.fail("net.layers", "only with net.network = custom (net.network = " + net + " has its own layers)");
     auto& L = a_.layers;
     L = net == "vgg16" ? cn::vgg16_conv_layers() : cnn_spec::parse_layers(c, "net.layers", spec);
     const unsigned nconv = static_cast<unsigned>(c.get_int("net.conv_layers", 0, 0, 1000, "run only the first N CONV layers (0 = all)"));
@@ -156,7 +160,7 @@ class CnnVgg16 final : public Scenario {
       c.fail("accel.t_m", "no shipped design for T_M = " + std::to_string(acc_.t_m) + ", T_N = " + std::to_string(acc_.t_n) +
                               " (scenarios/designs/" + design + "): name one with bd.file");
     sys_ = cnn_sys::build(env, design, 150);
-    check_dram_holds(c, a_.kern_base + kb, sys_->zynq().ddr.size_bytes, "the feature maps and kernels");
+    sys_->declare_dram_region("the feature maps and kernels", fbase, a_.kern_base + kb - fbase);
     std::vector<std::string> dmas = a_.inst.dma;
     dmas.push_back(a_.inst.kernel_dma);
     for (const std::string& in : dmas)

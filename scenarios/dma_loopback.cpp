@@ -10,7 +10,6 @@
 #include "ip/axi_dma/axi_dma.h"
 #include "platform/ps7/a9_iss.h"
 #include "platform/design/builder.h"
-#include "platform/sc/elab_checks.h"
 #include "platform/sc/scenario.h"
 
 namespace {
@@ -45,9 +44,8 @@ class DmaLoopback final : public Scenario {
     if (p_.bytes >= (1ull << dc.length_width_bits)) c.fail("loopback.bytes", "must fit dma.length_width_bits");
     const std::string port = sys_->port_of(p_.dma);
     const SlavePortParams& sp = sys_->ps().port_params(port);
-    check_port_region(c, "loopback.src", p_.src, p_.bytes, sp, ZynqPs::port_title(port));
-    check_port_region(c, "loopback.dst", p_.dst, p_.bytes, sp, ZynqPs::port_title(port));
-    if (p_.src < p_.dst + p_.bytes && p_.dst < p_.src + p_.bytes) c.fail("loopback.dst", "overlaps the source");
+    sys_->declare_dram_region("the source buffer", p_.src, p_.bytes, "loopback.src", {p_.dma});
+    sys_->declare_dram_region("the destination buffer", p_.dst, p_.bytes, "loopback.dst", {p_.dma});
     // Without the Data Realignment Engine the DMA answers a misaligned address with DMAIntErr.
     const unsigned align = dc.mm_width_bits / 8;
     const std::string need = "must be a multiple of the memory-map width (" + std::to_string(align) +

@@ -62,6 +62,8 @@ class IimScenario final : public Scenario {
     p_.m = ic.width;
     p_.n = ic.height;
     if (pattern_ == "file" && path_.empty()) c.fail("frame.path", "needed when frame.pattern = file");
+    if (pattern_ != "file" && !path_.empty())
+      c.fail("frame.path", "only with frame.pattern = file (frame.pattern = " + pattern_ + " ignores it)");
     image_ = make_image(c);
     if (mode_ == "sw") {
       p_.write_allocate = c.get_bool("sw.write_allocate", true,
@@ -76,7 +78,13 @@ class IimScenario final : public Scenario {
     } else {
       build_pl(c);
     }
-    check_buffers(c, ps().params().ddr.size_bytes);
+    if (sys_) {
+      const uint64_t in_bytes = uint64_t(p_.m) * p_.n;
+      sys_->declare_dram_region("the input frame", p_.in_base, in_bytes, "frame.in_base", p_.vdmas);
+      sys_->declare_dram_region("the integral image", p_.out_base, 4 * in_bytes, "frame.out_base", p_.vdmas);
+    } else {
+      check_buffers(c, ps().params().ddr.size_bytes);  // the PS alone
+    }
     if (sys_) sys_->register_stats(env.stats);
     else ps_->register_stats(env.stats);
     ps().cpu.set_firmware([this](Hal& hal) {

@@ -46,6 +46,10 @@ int main(int argc, char** argv) {
         std::cerr << "reproduce: option " << a << " needs a value\n";
         std::exit(2);
       }
+      if (std::string(argv[i + 1]).rfind("--", 0) == 0) {
+        std::cerr << "reproduce: option " << a << " needs a value, got the option '" << argv[i + 1] << "'\n";
+        std::exit(2);
+      }
       return argv[++i];
     };
     if (a == "--only") {

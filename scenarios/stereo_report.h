@@ -12,7 +12,6 @@
 
 #include "firmware/apps/stereo/stereo_app.h"
 #include "ip/stereo/stereo_core.h"
-#include "platform/sc/elab_checks.h"
 #include "platform/sc/run_report.h"
 #include "platform/sc/scenario.h"
 
@@ -128,14 +127,11 @@ inline std::string stereo_report(ScenarioEnv& env, const StereoReportInput& in) 
   return d.str();
 }
 
-// The firmware times each frame's phases as differences of timer 0's reads (timer.*): the
-// disparity of a frame lasts at least as long as its w x h map takes to leave through the output
-// stream, at most 8 bytes a cycle of the accelerator's clock; a counter that wraps within that
-// is refused.
-inline void stereo_check_timer(Config& c, unsigned width_bits, double timer_mhz, unsigned w, unsigned h,
-                               double accel_mhz) {
-  check_counter_span(c, "timer.counter_width_bits", width_bits, timer_mhz,
-                     double(w) * h / 8 / (accel_mhz * 1e6), "a frame's disparity phase (its map at 8 bytes a cycle)");
+// The firmware times each frame's phases as differences of timer 0's reads: the disparity of a
+// frame lasts at least as long as its w x h map takes to leave through the output stream, at
+// most 8 bytes a cycle of the accelerator's clock (the interval the design declares).
+inline double stereo_disparity_span_s(unsigned w, unsigned h, double accel_mhz) {
+  return double(w) * h / 8 / (accel_mhz * 1e6);
 }
 
 // Fails the run when a result is missing or differs from the golden models.

@@ -49,7 +49,8 @@ inline void stereo_read_design(Config& c, bd::System& sys, fw::StereoAppParams& 
   p.timer_hz = sys.clock_mhz(sys.clock_of(p.inst.timer)) * 1e6;
   const AxiTimerConfig& tc = sys.ip<AxiTimer>(p.inst.timer).core.config();
   p.timer_has_timer1 = tc.enable_timer1;
-  stereo_check_timer(c, tc.counter_width_bits, p.timer_hz / 1e6, p.w, p.h, rep.clk_mhz);
+  sys.declare_interval(p.inst.timer, stereo_disparity_span_s(p.w, p.h, rep.clk_mhz),
+                       "a frame's disparity phase (its map at 8 bytes a cycle)");
   std::set<std::string> ports;
   for (unsigned i = 0; i < 3; ++i) {
     const std::string port = sys.port_of(dmas[i]);

@@ -18,7 +18,6 @@
 #include "ip/video/video.h"
 #include "ip/video/video_image.h"
 #include "platform/design/builder.h"
-#include "platform/sc/elab_checks.h"
 #include "platform/sc/scenario.h"
 
 namespace {
@@ -61,8 +60,6 @@ class VdmaFrames final : public Scenario {
     if (p_.width * 2 > p_.stride) c.fail("frames.stride", "must be >= 2 * frames.width (16-bit pixels)");
     p_.frame_bytes = uint64_t(p_.stride) * p_.height;
     const uint64_t stores_bytes = p_.stores * p_.frame_bytes;
-    if (p_.source_ddr && p_.input_base < p_.store_base + stores_bytes && p_.store_base < p_.input_base + stores_bytes)
-      c.fail("frames.input_base", "input frames overlap the frame stores");
 
     bd::SystemArgs a;
     a.default_design = bd::designs_dir() + "/vdma_frames" + (p_.source_ddr ? "_ddr" : "") +
@@ -93,15 +90,11 @@ class VdmaFrames final : public Scenario {
     if (dc.mm2s_stream_bits != 16 || dc.s2mm_stream_bits != 16)
       c.fail("vdma.s2mm_stream_bits", "the video streams are 16-bit YCbCr 4:2:2");
     if (dc.num_fstores < p_.stores) c.fail("vdma.num_fstores", "triple buffering needs 3");
-    for (const auto& v : {p_.vdma_in, p_.vdma_out}) {
-      if (v == p_.vdma_out && !p_.display) continue;
-      const std::string port = sys_->port_of(v);
-      check_port_region(c, "frames.store_base", p_.store_base, stores_bytes, sys_->ps().port_params(port),
-                        ZynqPs::port_title(port));
-    }
+    std::vector<std::string> store_masters = {p_.vdma_in};
+    if (p_.display) store_masters.push_back(p_.vdma_out);
+    sys_->declare_dram_region("the frame stores", p_.store_base, stores_bytes, "frames.store_base", store_masters);
     if (p_.source_ddr)
-      check_port_region(c, "frames.input_base", p_.input_base, stores_bytes,
-                        sys_->ps().port_params(sys_->port_of(p_.vdma_in)), ZynqPs::port_title(sys_->port_of(p_.vdma_in)));
+      sys_->declare_dram_region("the input frames", p_.input_base, stores_bytes, "frames.input_base", {p_.vdma_in});
     const AxiTimerConfig tc = read_axi_timer_config(c, "timer");
     p_.timer_has_timer1 = tc.enable_timer1;
     const double pl_mhz = sys_->clock_mhz(sys_->clock_of(p_.timer));
@@ -110,8 +103,7 @@ class VdmaFrames final : public Scenario {
     // active pixels at the pixel clock.
     const double frame_s = double(p_.width) * p_.height / (cam_mhz * 1e6);
     if (!p_.source_ddr)
-      check_counter_span(c, "timer.counter_width_bits", tc.counter_width_bits, pl_mhz,
-                         (p_.frames - 1) * frame_s, "the capture of frames.count frames");
+      sys_->declare_interval(p_.timer, (p_.frames - 1) * frame_s, "the capture of frames.count frames");
     // A bound on a correct run: each frame within four camera frame times (blanking, start).
     env.sim_time_bound_ms = (p_.frames + 2) * 4 * frame_s * 1e3;
     p_.expected = [this](unsigned f, unsigned x, unsigned y) { return expected(f, x, y); };

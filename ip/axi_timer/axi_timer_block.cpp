@@ -14,6 +14,8 @@ class AxiTimerBlock final : public IpBlock {
     for (const auto& sec : s.sections) cfg_ = read_axi_timer_config(s.cfg, sec, cfg_);
     s.ifs.slave = true;
     s.ifs.irqs = {"interrupt"};
+    s.ifs.counter_bits = cfg_.counter_width_bits;
+    s.ifs.counter_key = s.key_of("counter_width_bits");
   }
   void build(IpBuild& b) override { timer_ = std::make_unique<AxiTimer>(b.instance.c_str(), *b.dom, cfg_); }
   InitiatorSocket& master(const std::string&) override {

@@ -78,13 +78,14 @@ struct System::Stream {
   AxisCdc* conv = nullptr;
 };
 
-System::System(Config& cfg, const SystemArgs& args) {
+System::System(Config& cfg, const SystemArgs& args) : cfg_(&cfg) {
   zp_.read(cfg);
   read_design(cfg, args);
   elaborate(cfg);
+  add_design_check(this, [this] { check_design(); });
 }
 
-System::~System() = default;
+System::~System() { remove_design_checks(this); }
 
 void System::read_design(Config& c, const SystemArgs& args) {
   const std::string file = c.get_input_file(
@@ -199,8 +200,9 @@ void System::read_design(Config& c, const SystemArgs& args) {
       const unsigned p = port_index(I.port[m]);
       const SlavePortParams& sp = p < 4 ? zp_.hp[p] : zp_.acp;
       if (I.ifs.max_burst_beats) check_port_burst(c, I.ifs.burst_key, I.ifs.max_burst_beats, sp, port_title(p));
-      for (const auto& r : I.ifs.regions) check_port_region(c, r.key, r.base, r.bytes, sp, port_title(p));
     }
+    for (const auto& r : I.ifs.regions)
+      regions_.push_back({"instance '" + n + "''s region", r.key, {n}, r.base, r.bytes, false});
     if (I.ifs.slave) {
       const std::string bk = s + ".base";
       if (!c.has_value(bk))
@@ -402,6 +404,10 @@ void System::elaborate(Config& c) {
       xp_.set(XParams::key(I.name, "DEVICE_ID"), device_id[I.type]++);
     }
     std::map<std::string, sc_core::sc_signal<bool>*> lines;
+    for (const auto& q : I.ifs.irqs)
+      if (!I.irq.count(q))
+        xp_.unconnected("XPAR_FABRIC_" + XParams::upper(I.name) + "_" + XParams::upper(q) + "_INTR",
+                        "bd." + I.name + "." + q);
     for (const auto& q : I.irq) {
       lines[q.first] = &ps_->irq_f2p[static_cast<unsigned>(q.second)];
       xp_.set("XPAR_FABRIC_" + XParams::upper(I.name) + "_" + XParams::upper(q.first) + "_INTR",
@@ -498,6 +504,65 @@ void System::trace(sc_core::sc_trace_file* tf) {
       if (domains_.count(in->clock))
         for (const auto& p : in->block->probes()) vcd_state(*domains_[in->clock], *w, in->name, p);
     for (auto& st : streams_) vcd_stream(domain(insts_[index_[st->to]]->clock), *w, *st->out, st->name);
+  }
+}
+
+void System::declare_dram_region(const std::string& what, uint64_t base, uint64_t bytes, const std::string& key,
+                                 const std::vector<std::string>& masters) {
+  for (const auto& m : masters)
+    if (!index_.count(m)) throw std::logic_error("bd::System: region '" + what + "' of unknown instance '" + m + "'");
+  regions_.push_back({what, key, masters, base, bytes, true});
+}
+
+void System::declare_interval(const std::string& timer, double span_s, const std::string& what) {
+  if (!index_.count(timer) || !insts_[index_[timer]]->ifs.counter_bits)
+    throw std::logic_error("bd::System: interval '" + what + "' of '" + timer + "', not a counter instance");
+  intervals_.push_back({timer, what, span_s});
+}
+
+void System::check_design() {
+  Config& c = *cfg_;
+  auto name = [](const Region& r) {
+    return r.what + (r.key.empty() ? "" : " (" + r.key + ")") + " [" + hex(r.base) + ", " + hex(r.base + r.bytes) + ")";
+  };
+  // A region outside the window its ports would forward with any DRAM is its key's fault.
+  for (const Region& r : regions_)
+    for (const auto& in : r.masters)
+      for (const auto& m : insts_[index_[in]]->port) {
+        const unsigned p = port_index(m.second);
+        SlavePortParams sp = p < 4 ? zp_.hp[p] : zp_.acp;
+        sp.size = std::max(sp.size, sp.size_max);
+        if (r.key.empty() && (r.base < sp.base || r.base + r.bytes > sp.base + sp.size))
+          throw std::logic_error("bd::System: the firmware's " + name(r) + " lies outside " + port_title(p));
+        if (!r.key.empty()) check_port_region(c, r.key, r.base, r.bytes, sp, port_title(p));
+      }
+  // The DRAM holds every region: the size needed covers the highest end.
+  const uint64_t dram = zp_.ddr.size_bytes;
+  uint64_t need = 0;
+  std::string past;
+  for (const Region& r : regions_)
+    if (r.base + r.bytes > dram) {
+      need = std::max(need, r.base + r.bytes);
+      past += (past.empty() ? "" : ", ") + name(r);
+    }
+  if (need) {
+    char b[120];
+    std::snprintf(b, sizeof b, "; accepted at least %llu MiB",
+                  static_cast<unsigned long long>((need + (1ull << 20) - 1) >> 20));
+    c.fail("ddr.size_mb", past + ": past the end of the DRAM (" + std::to_string(dram >> 20) + " MiB)" + b);
+  }
+  // The system's buffers are disjoint.
+  for (size_t i = 0; i < regions_.size(); ++i)
+    for (size_t j = 0; j < i; ++j) {
+      const Region &a = regions_[i], &b = regions_[j];
+      if (!a.declared || !b.declared || !(a.base < b.base + b.bytes && b.base < a.base + a.bytes)) continue;
+      const std::string& key = !a.key.empty() ? a.key : b.key;
+      if (key.empty()) throw std::logic_error("bd::System: the firmware's " + name(a) + " overlaps " + name(b));
+      c.fail(key, name(a) + " overlaps " + name(b) + "; accepted disjoint buffers");
+    }
+  for (const Interval& t : intervals_) {
+    const Inst& I = *insts_[index_[t.timer]];
+    check_counter_span(c, I.ifs.counter_key, I.ifs.counter_bits, mhz_[I.clock], t.span_s, t.what);
   }
 }
 

@@ -94,9 +94,34 @@ class System {
   // The blocks' bound on the run's simulated time (max of IpBlock::time_bound_ms()).
   double time_bound_ms() const;
 
+  // A buffer [base, base + bytes) in the DRAM that the IP parameters do not place: the
+  // firmware's own layout (`key` empty) or a buffer a system's key places (`key`). `what` says
+  // what it holds; `masters` name the instances whose AXI masters move it (none: the PS alone).
+  void declare_dram_region(const std::string& what, uint64_t base, uint64_t bytes,
+                           const std::string& key = "", const std::vector<std::string>& masters = {});
+  // The firmware measures intervals of up to `span_s` seconds (`what`) with the free-running
+  // counter of instance `timer` (IpInterfaces::counter_bits).
+  void declare_interval(const std::string& timer, double span_s, const std::string& what);
+  // The design checks, run once when elaboration is over (run_design_checks(), before anything
+  // is simulated), over the regions the IP blocks declare (IpInterfaces::regions) and the ones
+  // declared above: each region lies in the window of every PS port that moves it, the DRAM
+  // (ddr.size_mb) holds them all, no two declared buffers overlap, and no declared interval
+  // wraps its counter. Throws ConfigError naming the key (ddr.size_mb: the size needed).
+  void check_design();
+
  private:
   struct Inst;
   struct Stream;
+  struct Region {
+    std::string what, key;
+    std::vector<std::string> masters;
+    uint64_t base, bytes;
+    bool declared;  // by the system (else by an IP block)
+  };
+  struct Interval {
+    std::string timer, what;
+    double span_s;
+  };
   void read_design(Config& cfg, const SystemArgs& args);
   void elaborate(Config& cfg);
 
@@ -115,6 +140,9 @@ class System {
   std::unique_ptr<sc_core::sc_vector<sc_core::sc_signal<bool>>> stream_tvalid_;  // VCD only
   XParams xp_;
   std::string xp_file_;
+  Config* cfg_;
+  std::vector<Region> regions_;
+  std::vector<Interval> intervals_;
 };
 
 }  // namespace bd

@@ -19,11 +19,7 @@ class DmaBlock final : public IpBlock {
     for (const auto& sec : s.sections) cfg_ = Read(s.cfg, sec, cfg_);
     s.ifs.masters = {"m_axi_mm2s", "m_axi_s2mm"};
     s.ifs.max_burst_beats = cfg_.max_burst_beats;
-    // The key names the section that sets the burst length (the shared one unless overridden).
-    std::string burst_sec = s.sections.front();
-    for (const auto& sec : s.sections)
-      if (s.cfg.has_value(sec + ".max_burst_beats")) burst_sec = sec;
-    s.ifs.burst_key = burst_sec + ".max_burst_beats";
+    s.ifs.burst_key = s.key_of("max_burst_beats");
     s.ifs.slave = true;
     s.ifs.irqs = {"mm2s_introut", "s2mm_introut"};
     if (cfg_.include_mm2s) s.ifs.streams.push_back({"m_axis_mm2s", true, cfg_.mm2s_stream_bits / 8, true});

@@ -62,6 +62,10 @@ struct IpInterfaces {
     uint64_t base, bytes;
   };
   std::vector<Region> regions;
+  // A free-running counter the firmware measures intervals with (0: none), the key that sets
+  // its width: an interval the design declares (System::declare_interval) must not wrap it.
+  unsigned counter_bits = 0;
+  std::string counter_key;
 };
 
 // What configure() sees.
@@ -88,6 +92,14 @@ class IpSetup {
   const T* arg(const std::string& name) const {
     auto it = args_.find(name);
     return it == args_.end() ? nullptr : std::any_cast<T>(&it->second);
+  }
+  // The key of parameter `param`: in the last of its sections that gives it, else the first
+  // (e.g. "dma.max_burst_beats", shared by the system's DMAs, unless this one overrides it).
+  std::string key_of(const std::string& param) const {
+    std::string sec = sections.front();
+    for (const auto& x : sections)
+      if (cfg.has_value(x + "." + param)) sec = x;
+    return sec + "." + param;
   }
   // Fails with a ConfigError naming the instance's parameter key.
   [[noreturn]] void fail(const std::string& key, const std::string& why) const {

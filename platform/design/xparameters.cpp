@@ -16,6 +16,10 @@ std::string XParams::upper(const std::string& s) {
 uint64_t XParams::at(const std::string& name) const {
   auto it = v_.find(name);
   if (it != v_.end()) return it->second;
+  auto ab = absent_.find(name);
+  if (ab != absent_.end())
+    throw ConfigError("config error: key '" + ab->second + "' leaves the interrupt unconnected, and the firmware "
+                      "needs it (" + name + "); accepted an IRQ_F2P line 0..15");
   std::string near;
   for (const auto& kv : v_)
     if (kv.first.compare(0, 5, "XPAR_") == 0 && kv.first.find("_BASEADDR") != std::string::npos)

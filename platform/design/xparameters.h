@@ -15,6 +15,8 @@ class XParams {
  public:
   void set(const std::string& name, uint64_t v) { v_[name] = v; }
   bool has(const std::string& name) const { return v_.count(name) != 0; }
+  // `name` is left out because the design's key `key` leaves it unconnected: a lookup names it.
+  void unconnected(const std::string& name, const std::string& key) { absent_[name] = key; }
   // The value; a name the design does not define is a ConfigError (the firmware needs an IP or
   // a connection the design lacks).
   uint64_t at(const std::string& name) const;
@@ -37,6 +39,7 @@ class XParams {
 
  private:
   std::map<std::string, uint64_t> v_;
+  std::map<std::string, std::string> absent_;
 };
 
 }  // namespace zvp

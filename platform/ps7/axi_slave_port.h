@@ -35,6 +35,7 @@ struct SlavePortParams {
   unsigned resp_latency_cycles = 4;  // response path back to the PL, port clocks
   uint64_t base = 0x00080000;        // address window the port forwards (else DECERR)
   uint64_t size = 0x3FF80000;
+  uint64_t size_max = 0;             // the window with the largest DRAM (before ddr.size_mb clips it)
 
   void read(Config& cfg, const std::string& section);
 };

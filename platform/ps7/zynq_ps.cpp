@@ -49,8 +49,10 @@ void ZynqParams::read(Config& c) {
   acp.read(c, "acp");
   device.read(c);
   if (ddr.size_bytes < hp[0].base + 0x1000) c.fail("ddr.size_mb", "too small for the HP window");
-  for (auto& h : hp) h.size = std::min<uint64_t>(h.size, ddr.size_bytes - h.base);
-  acp.size = std::min<uint64_t>(acp.size, ddr.size_bytes - acp.base);
+  for (SlavePortParams* h : {&hp[0], &hp[1], &hp[2], &hp[3], &acp}) {
+    h->size_max = h->size;
+    h->size = std::min<uint64_t>(h->size, ddr.size_bytes - h->base);
+  }
 }
 
 ZynqPs::ZynqPs(sc_core::sc_module_name name, const ZynqParams& p)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "platform/sim/hex_text.h"
 
@@ -9,6 +11,10 @@ namespace zvp {
 
 namespace {
 std::string hex(uint64_t v) { return hex_text(v); }
+std::vector<std::pair<const void*, std::function<void()>>>& design_checks() {
+  static std::vector<std::pair<const void*, std::function<void()>>> v;
+  return v;
+}
 }  // namespace
 
 void check_port_burst(Config& c, const std::string& key, unsigned beats,
@@ -26,17 +32,7 @@ void check_port_region(Config& c, const std::string& key, uint64_t base, uint64_
   if (base < port.base || base + bytes > end)
     c.fail(key, "the buffer [" + hex(base) + ", " + hex(base + bytes) + ") lies outside " +
                     port_name + "'s window [" + hex(port.base) + ", " + hex(end) +
-                    ") (the window ends with the DRAM, ddr.size_mb); accepted a buffer inside it");
-}
-
-void check_dram_holds(Config& c, uint64_t end, uint64_t dram_bytes, const std::string& what) {
-  if (end <= dram_bytes) return;
-  char b[300];
-  std::snprintf(b, sizeof b, "%s end at 0x%llX, past the end of the DRAM (%llu MiB); accepted at least %llu MiB",
-                what.c_str(), static_cast<unsigned long long>(end),
-                static_cast<unsigned long long>(dram_bytes >> 20),
-                static_cast<unsigned long long>((end + (1ull << 20) - 1) >> 20));
-  c.fail("ddr.size_mb", b);
+                    "); accepted a buffer inside it");
 }
 
 void check_counter_span(Config& c, const std::string& key, unsigned width_bits, double clock_mhz,
@@ -50,6 +46,22 @@ void check_counter_span(Config& c, const std::string& key, unsigned width_bits, 
                   width_bits, clock_mhz, wrap_s * 1e3, what.c_str(), span_s * 1e3);
     c.fail(key, b);
   }
+}
+
+void add_design_check(const void* owner, std::function<void()> check) {
+  design_checks().emplace_back(owner, std::move(check));
+}
+
+void remove_design_checks(const void* owner) {
+  auto& v = design_checks();
+  for (size_t i = v.size(); i-- > 0;)
+    if (v[i].first == owner) v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+}
+
+void run_design_checks() {
+  // A check may not register another; a copy keeps the iteration valid either way.
+  const auto v = design_checks();
+  for (const auto& c : v) c.second();
 }
 
 }  // namespace zvp

@@ -17,6 +17,7 @@
 
 #include "platform/ps7/ps7_cpu.h"
 #include "platform/sc/clock_domain.h"
+#include "platform/sc/elab_checks.h"
 #include "platform/sc/reports.h"
 #include "platform/sc/run_report.h"
 #include "platform/sim/output_file.h"
@@ -87,6 +88,9 @@ Args parse(int argc, char** argv) {
   Args a;
   auto need = [&](int& i, const std::string& opt) -> std::string {
     if (i + 1 >= argc) throw BadInput("option " + opt + " needs a value");
+    // "--json --quiet": the next option is not this one's value (write --json=--x for that).
+    if (std::string(argv[i + 1]).rfind("--", 0) == 0)
+      throw BadInput("option " + opt + " needs a value, got the option '" + argv[i + 1] + "'");
     return argv[++i];
   };
   for (int i = 1; i < argc; ++i) {
@@ -162,10 +166,17 @@ Args parse(int argc, char** argv) {
       if (e == std::string::npos || e == 0 || e + 1 == v.size())
         throw BadInput("--sweep '" + v + "': expected section.key=v1,v2,...");
       std::vector<std::string> vals;
-      std::stringstream ss(v.substr(e + 1));
+      std::stringstream ss(v.substr(e + 1) + ",");
       std::string item;
-      while (std::getline(ss, item, ','))
-        if (!item.empty()) vals.push_back(item);
+      while (std::getline(ss, item, ',')) {
+        if (item.empty())
+          throw BadInput("--sweep '" + v + "': value " + std::to_string(vals.size() + 1) +
+                         " is empty; accepted section.key=v1,v2,... with no empty value");
+        vals.push_back(item);
+      }
+      for (const auto& sw : a.sweeps)
+        if (sw.first == v.substr(0, e))
+          throw BadInput("--sweep " + sw.first + ": given twice; accepted one --sweep per key (list its values once)");
       a.sweeps.emplace_back(v.substr(0, e), vals);
     } else if (s == "--help" || s == "-h") {
       a.help = true;
@@ -290,6 +301,7 @@ int run_sweep(const std::string& self, const Args& a) {
   }
   if (!a.json.empty()) throw BadInput("--json: not with --sweep (the sweep writes --csv)");
   if (a.list_metrics) throw BadInput("--list-metrics: not with --sweep (list the metrics of one run)");
+  if (a.dump) throw BadInput("--dump-config: not with --sweep (dump the configuration of one run)");
   if (!a.plot.empty()) {
     const std::string why = plot_dir_problem(a.plot);
     if (!why.empty()) throw BadInput("--plot '" + a.plot + "': " + why);
@@ -447,6 +459,11 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
     usage(name);
     return 0;
   }
+  if (a.sweeps.empty() && (!a.csv.empty() || a.jobs)) {
+    std::cerr << name << ": " << (a.csv.empty() ? "--jobs" : "--csv")
+              << ": only with --sweep (a single run writes its report with --json)\n";
+    return kExitBadInput;
+  }
   install_output_signal_handlers();
   if (!a.sweeps.empty()) {
     try {
@@ -490,6 +507,8 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
     for (const auto& f : a.configs) cfg.load_file(f);
     for (const auto& s : a.sets) cfg.add_override(s);
     sc = make(env);
+    // The whole design is known now: its checks run once, before anything is simulated.
+    run_design_checks();
     const double bound = env.sim_time_bound_ms;
     const double watchdog_ms = cfg.get_double(
         "sim.watchdog_ms", bound > 0 ? std::ceil(4 * bound + 10) : 60000, 0.001, 3.6e6,
@@ -560,6 +579,15 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
     tf = VcdWriter::active();
     sc->trace(tf);
   }
+  // A failed run is exit code 1; a ConfigError the firmware meets when it starts (a parameter of
+  // the design it needs, such as an interrupt the design leaves unconnected) is bad input.
+  auto run_failed = [&](const std::string& msg) {
+    if (env.progress) std::fprintf(stderr, "\n");
+    const bool bad_input = msg.rfind("config error: ", 0) == 0;
+    std::cerr << name << (bad_input ? ": " : ": simulation failed: ") << msg << "\n";
+    finish_timeline();
+    return bad_input ? kExitBadInput : 1;
+  };
   start_time_series(stats, sample_us * 1e-6, 500);
   auto t0 = std::chrono::steady_clock::now();
   try {
@@ -593,15 +621,9 @@ int scenario_main(int argc, char** argv, const std::string& name, const Scenario
     std::string msg = r.get_msg();
     const std::string wrap = "uncaught exception: ";
     if (msg.rfind(wrap, 0) == 0) msg = msg.substr(wrap.size());
-    if (env.progress) std::fprintf(stderr, "\n");
-    std::cerr << name << ": simulation failed: " << msg << "\n";
-    finish_timeline();
-    return 1;
+    return run_failed(msg);
   } catch (const std::exception& e) {
-    if (env.progress) std::fprintf(stderr, "\n");
-    std::cerr << name << ": simulation failed: " << e.what() << "\n";
-    finish_timeline();
-    return 1;
+    return run_failed(e.what());
   }
   if (!finish_timeline()) return 1;
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -125,9 +125,14 @@ void Config::load_file(const std::string& path, int depth, const std::string& fr
     for (int n = 1; std::getline(lines, line); ++n) {
       if (!line.empty() && line.back() == '\r') line.pop_back();
       const std::string why = text_problem(line);
-      if (!why.empty())
-        throw ConfigError("config file '" + path + "' line " + std::to_string(n) + ": " + why +
-                          "; accepted UTF-8 text");
+      const std::string where = "config file '" + path + "' line " + std::to_string(n);
+      if (!why.empty()) throw ConfigError(where + ": " + why + "; accepted UTF-8 text");
+      // Each line a [section], a key = value, a comment or blank.
+      const std::string t = trim(line);
+      if (t.empty() || t[0] == '#' || t[0] == ';') continue;
+      if (t[0] == '[' ? t.back() != ']' || t.size() < 3 : t.find('=') == std::string::npos)
+        throw ConfigError(where + ": '" + t + "' is neither a [section] nor a key = value line; accepted " +
+                          "[section], key = value, # comment or a blank line");
     }
   }
   // "include = other.ini" lines before the first section load another file first (its path

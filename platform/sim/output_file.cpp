@@ -30,7 +30,7 @@ std::string folder_problem(const std::string& folder) {
   std::vector<char> buf(probe.begin(), probe.end());
   buf.push_back('\0');
   const int fd = mkstemp(buf.data());
-  if (fd < 0) return "folder '" + folder + "': " + sys_error();
+  if (fd < 0) return "cannot create a file in folder '" + folder + "': " + sys_error();
   close(fd);
   unlink(buf.data());
   return "";

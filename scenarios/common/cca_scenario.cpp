@@ -104,6 +104,8 @@ CcaFrameKeys read_cca_frame_keys(Config& c, const std::vector<std::string>& inpu
                             "blue by ratio: R or B > 1.6 x the other two)") == "chroma";
   }
   k.pgm = c.get_path("app.pgm", "", pgm_desc);
+  if (!k.pgm.empty() && k.input != "pgm")
+    c.fail("app.pgm", "only with app.input = pgm (app.input = " + k.input + " ignores it)");
   k.check_input = c.get_bool("app.check_input", true, check_desc);
   return k;
 }

@@ -14,7 +14,6 @@
 
 #include "firmware/cnn/cnn_net.h"
 #include "platform/design/builder.h"
-#include "platform/sc/elab_checks.h"
 #include "platform/sim/bram.h"
 #include "platform/sc/scenario.h"
 #include "platform/sim/stats.h"

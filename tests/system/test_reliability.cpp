@@ -129,12 +129,42 @@ TEST(BadConfig, AKeyWithASpaceInsideIsRefused) {
   expect_refused(sc.run("--set 'loopback.trans fers=2'"), {"--set", "'loopback.trans fers'"});
 }
 
+TEST(BadConfig, ALineThatIsNeitherASectionNorAKeyIsRefusedWithItsNumber) {
+  const std::string a = sc.tmp("noeq.ini"), b = sc.tmp("open_section.ini");
+  write_file(a, "[loopback]\n# a comment\nbytes 4096\n");
+  write_file(b, "[loopback]\nbytes = 4096\n[dma\n");
+  expect_refused(sc.run("--config " + a), {a, "line 3", "'bytes 4096'", "key = value"});
+  expect_refused(sc.run("--config " + b), {b, "line 3", "'[dma'", "[section]"});
+}
+
+TEST(BadConfig, AnOptionIsNotTheValueOfThePreviousOne) {
+  const std::string cwd_json = "--quiet";
+  std::remove(cwd_json.c_str());
+  expect_refused(sc.run(kSmall + " --json --quiet"), {"--json", "got the option '--quiet'"});
+  expect_refused(sc.run(kSmall + " --config --set loopback.bytes=4096"), {"--config", "'--set'"});
+  EXPECT_FALSE(exists(cwd_json));
+  const Result r = sc.run("reproduce", "--only S1 --json --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("got the option '--quiet'"), std::string::npos) << r.out;
+}
+
+// A key that the chosen mode ignores is a mistake the user would not see.
+TEST(BadConfig, AKeyTheChosenModeIgnoresIsRefused) {
+  expect_refused(sc.run("cnn_vgg16", "--set net.layers=8x8x8-8"), {"net.layers", "net.network = custom"});
+  expect_refused(sc.run("cnn_reconf", "--set net.network=vggs --set net.layers=8x8x8-8k3"),
+                 {"net.layers", "net.network = vggs"});
+  expect_refused(sc.run("iim", "--set frame.path=" + std::string(ZVP_SOURCE_DIR) + "/tests/data/stereo/cones_all.png"),
+                 {"frame.path", "frame.pattern = file"});
+  expect_refused(sc.run("cca1s", "--set app.pgm=" + std::string(ZVP_SOURCE_DIR) + "/tests/data/stereo/cones_all.png"),
+                 {"app.pgm", "app.input = pgm", "gtsrb"});
+}
+
 // ---- outputs --------------------------------------------------------------------------------
 
 TEST(Outputs, UnwritablePathsAreRefusedBeforeTheRun) {
   const std::string dir = sc.tmp("outdir");
   mkdir(dir.c_str(), 0755);
-  expect_refused(sc.run(kSmall + " --json /proc/x.json"), {"--json", "/proc/x.json"});
+  expect_refused(sc.run(kSmall + " --json /proc/x.json"), {"--json", "/proc/x.json", "cannot create a file in folder '/proc'"});
   expect_refused(sc.run(kSmall + " --json " + dir + "/missing/r.json"), {"--json", "missing"});
   expect_refused(sc.run(kSmall + " --json " + dir), {"--json", "is a directory"});
   expect_refused(sc.run(kSmall + " --vcd " + dir + "/"), {"--vcd", "folder"});
@@ -233,6 +263,20 @@ TEST(Sweeps, EveryPointIsCheckedBeforeAnyRuns) {
   EXPECT_TRUE(entries(tmpdir).empty()) << "a sweep left its temporary folder behind";
 }
 
+TEST(Sweeps, AnEmptyValueARepeatedKeyOrAnOptionThatASweepCannotHonourIsRefused) {
+  expect_refused(sc.run(kSmall + " --sweep loopback.fifo_depth=16,,32"), {"--sweep", "value 2 is empty"});
+  expect_refused(sc.run(kSmall + " --sweep loopback.fifo_depth=16,"), {"--sweep", "value 2 is empty"});
+  expect_refused(sc.run(kSmall + " --sweep loopback.fifo_depth=16 --sweep loopback.fifo_depth=32"),
+                 {"--sweep loopback.fifo_depth", "given twice"});
+  expect_refused(sc.run(kSmall + " --sweep loopback.fifo_depth=16,32 --dump-config"), {"--dump-config", "--sweep"});
+  // Options of a sweep without one: nothing would honour them.
+  const std::string csv = sc.tmp("no_sweep.csv");
+  std::remove(csv.c_str());
+  expect_refused(sc.run(kSmall + " --csv " + csv), {"--csv", "only with --sweep"});
+  expect_refused(sc.run(kSmall + " --jobs 2"), {"--jobs", "only with --sweep"});
+  EXPECT_FALSE(exists(csv));
+}
+
 TEST(Sweeps, ASignalToTheSweepEndsItsPointsAndRemovesItsFiles) {
   for (const int sig : {SIGTERM, SIGINT}) {
     const std::string tmpdir = sc.tmp("sweep_signal_tmpdir");
@@ -282,6 +326,56 @@ TEST(Hangs, BuffersOfEverySystemPastTheEndOfTheDramAreRefused) {
                  {"ddr.size_mb", "feature maps and kernels"});
   expect_refused(sc.run("cnn_reconf", "--config " + kConfigDir + "cnn_reconf_vgg16_zu9eg.ini --set ddr.size_mb=16"),
                  {"ddr.size_mb", "feature maps and weights"});
+}
+
+// A block design of the user's own (bd.file), not one of the shipped ones: the builder checks
+// every master's burst against its port and every region against the ports and the DRAM.
+TEST(Hangs, AUsersBlockDesignThatCannotWorkIsRefusedByTheBuilder) {
+  const std::string tg = sc.tmp("my_tg_design.ini"), dma = sc.tmp("my_dma_design.ini");
+  write_file(tg,
+             "[bd]\nclocks = fclk\ninstances = gen_a gen_b\n[bd.clock.fclk]\nmhz = 100\n"
+             "[bd.gen_a]\ntype = traffic_gen\nparams = gen_a\nm_axi = hp1\n"
+             "[bd.gen_b]\ntype = traffic_gen\nparams = gen_b\nm_axi = hp2\n"
+             "[gen_a]\nenable = true\nbase = 0x08000000\nregion_kb = 1024\ntotal_kb = 64\n"
+             "[gen_b]\nenable = true\nbase = 0x20000000\nregion_kb = 65536\ntotal_kb = 64\n");
+  // The design as it is runs.
+  EXPECT_EQ(sc.run("ddr_bw", "--quiet --set bd.file=" + tg).code, 0);
+  // A DRAM too small for gen_b's region: the size it needs, named by ddr.size_mb.
+  expect_refused(sc.run("ddr_bw", "--set bd.file=" + tg + " --set ddr.size_mb=256"),
+                 {"ddr.size_mb", "'256'", "gen_b.region_kb", "0x24000000", "at least 576 MiB"});
+  // 32-beat bursts on an AXI3 HP port (16 at most).
+  expect_refused(sc.run("ddr_bw", "--set bd.file=" + tg + " --set gen_a.burst_beats=32"),
+                 {"gen_a.burst_beats", "'32'", "S_AXI_HP1", "16"});
+  // The same in the design file itself, for a DMA: its parameter section names the key.
+  write_file(dma,
+             "[bd]\nclocks = pl\ninstances = mover\nstreams = s\n"
+             "[bd.mover]\ntype = axi_dma\nparams = mover\nbase = 0x40400000\nm_axi = hp3\n"
+             "mm2s_introut = 0\ns2mm_introut = 1\nm_axis_mm2s = s\ns_axis_s2mm = s\n"
+             "[mover]\nmax_burst_beats = 32\nfifo_bytes = 4096\n");
+  expect_refused(sc.run(kSmall + " --set loopback.dma=mover --set bd.file=" + dma),
+                 {"mover.max_burst_beats", "'32'", "S_AXI_HP3", "16"});
+  // On the ACP (AXI3 too) and with a DRAM below the firmware's buffers.
+  expect_refused(sc.run(kSmall + " --set loopback.dma=mover --set bd.file=" + dma + " --set bd.mover.m_axi=acp"),
+                 {"mover.max_burst_beats", "S_AXI_ACP"});
+  expect_refused(sc.run(kSmall + " --set loopback.dma=mover --set bd.file=" + dma +
+                        " --set mover.max_burst_beats=16 --set ddr.size_mb=256"),
+                 {"ddr.size_mb", "loopback.src", "loopback.dst", "at least 385 MiB"});
+}
+
+// The firmware looks its interrupts up in the design's parameter table as it starts: one the
+// design leaves unconnected is bad input naming the key, before anything is measured.
+TEST(Hangs, AnInterruptTheFirmwareNeedsLeftUnconnectedIsRefusedNamingTheKey) {
+  expect_refused(sc.run(kSmall + " --set bd.dma0.s2mm_introut=-1"),
+                 {"bd.dma0.s2mm_introut", "XPAR_FABRIC_DMA0_S2MM_INTROUT_INTR", "IRQ_F2P line"});
+  expect_refused(sc.run("vdma_frames", "--set frames.count=3 --set bd.vdma_in.s2mm_introut=-1"),
+                 {"bd.vdma_in.s2mm_introut"});
+}
+
+TEST(Hangs, BuffersThatOverlapAreRefusedNamingBoth) {
+  expect_refused(sc.run("--set loopback.bytes=4096 --set loopback.dst=0x10000800"),
+                 {"loopback.dst", "overlaps", "loopback.src"});
+  expect_refused(sc.run("vdma_frames", "--set frames.source=ddr --set frames.input_base=0x10100000"),
+                 {"frames.input_base", "overlaps", "frames.store_base"});
 }
 
 TEST(Hangs, AStereoTimerWithoutItsSecondCounterStillMeasures) {
