@@ -91,7 +91,7 @@ class StereoSystem final : public Scenario {
     rep_.dma_bytes[2] = static_cast<double>(sys_->ip<AxiDma>(p_.inst.dma_out).m_axi_s2mm.bytes);
     const auto& cpu = sys_->ps().cpu.st;
     rep_.cpu_bytes = static_cast<double>(cpu.dram_read_bytes + cpu.dram_write_bytes);
-    sys_->ip<AxiTimer>(p_.inst.timer).check_no_wrap(0, "timer.counter_width_bits");
+    sys_->ip<AxiTimer>(p_.inst.timer).check_no_wrap(0, sys_->counter_key(p_.inst.timer));
     stereo_report(env_, rep_);
     stereo_check_run(p_, r_);
   }

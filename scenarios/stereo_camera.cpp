@@ -186,7 +186,7 @@ void StereoCameraImpl::finish() {
     << "MHz: capture_fps=" << s.get("capture_fps") << " pixels_lost=" << s.get("camera_pixels_lost")
     << " display_fps=" << s.get("display_fps");
   env_.extra["details"]["stereo"] = d.str();
-  sys_->ip<AxiTimer>(p_.inst.timer).check_no_wrap(0, "timer.counter_width_bits");
+  sys_->ip<AxiTimer>(p_.inst.timer).check_no_wrap(0, sys_->counter_key(p_.inst.timer));
   if (cr_.capture_errors || display_errors_ || cr_.vdma_errors)
     throw std::runtime_error("stereo capture path failed: " + std::to_string(cr_.capture_errors) + " captured and " +
                              std::to_string(display_errors_) + " displayed pixels differ, " +

@@ -95,7 +95,7 @@ class VdmaFrames final : public Scenario {
     sys_->declare_dram_region("the frame stores", p_.store_base, stores_bytes, "frames.store_base", store_masters);
     if (p_.source_ddr)
       sys_->declare_dram_region("the input frames", p_.input_base, stores_bytes, "frames.input_base", {p_.vdma_in});
-    const AxiTimerConfig tc = read_axi_timer_config(c, "timer");
+    const AxiTimerConfig& tc = sys_->ip<AxiTimer>(p_.timer).core.config();
     p_.timer_has_timer1 = tc.enable_timer1;
     const double pl_mhz = sys_->clock_mhz(sys_->clock_of(p_.timer));
     p_.timer_clock_hz = static_cast<uint32_t>(pl_mhz * 1e6 + 0.5);
@@ -185,7 +185,7 @@ void VdmaFrames::check_display() {
 }
 
 void VdmaFrames::finish() {
-  sys_->ip<AxiTimer>(p_.timer).check_no_wrap(0, "timer.counter_width_bits");
+  sys_->ip<AxiTimer>(p_.timer).check_no_wrap(0, sys_->counter_key(p_.timer));
   StatsRegistry& st = env_.stats;
   const size_t n = r_.s2mm_t.size();
   const double span = n > 1 ? r_.s2mm_t.back() - r_.s2mm_t.front() : 0;

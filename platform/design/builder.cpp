@@ -520,6 +520,12 @@ void System::declare_interval(const std::string& timer, double span_s, const std
   intervals_.push_back({timer, what, span_s});
 }
 
+const std::string& System::counter_key(const std::string& timer) const {
+  const Inst& I = *insts_.at(index_.at(timer));
+  if (!I.ifs.counter_bits) throw std::logic_error("bd::System: '" + timer + "' has no counter");
+  return I.ifs.counter_key;
+}
+
 void System::check_design() {
   Config& c = *cfg_;
   auto name = [](const Region& r) {

@@ -22,7 +22,10 @@
 // A description the builder cannot elaborate is bad input: a ConfigError naming the instance
 // and key (unknown IP type, a port the device does not have, overlapping address windows, an
 // IRQ line used twice, a stream with one end open or of two widths, two clocks on one stream
-// or one port without a converter).
+// or one port without a converter). So is a design that cannot work: a master's bursts longer
+// than its port takes (checked as it is read), a buffer outside its ports' windows or the DRAM,
+// two of the system's buffers that overlap, a counter that wraps within an interval the
+// firmware measures (checked by check_design() once the system has declared its buffers).
 #pragma once
 #include <any>
 #include <map>
@@ -102,6 +105,8 @@ class System {
   // The firmware measures intervals of up to `span_s` seconds (`what`) with the free-running
   // counter of instance `timer` (IpInterfaces::counter_bits).
   void declare_interval(const std::string& timer, double span_s, const std::string& what);
+  // The key that sets the width of instance `timer`'s counter (e.g. "timer.counter_width_bits").
+  const std::string& counter_key(const std::string& timer) const;
   // The design checks, run once when elaboration is over (run_design_checks(), before anything
   // is simulated), over the regions the IP blocks declare (IpInterfaces::regions) and the ones
   // declared above: each region lies in the window of every PS port that moves it, the DRAM

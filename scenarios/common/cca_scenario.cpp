@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "platform/sim/image_read.h"
+#include "platform/sim/output_file.h"
 #include "platform/sim/stats.h"
 
 namespace zvp {
@@ -43,6 +44,8 @@ struct SignEntry {
 };
 
 std::vector<SignEntry> read_sign_list(Config& c, const std::string& path) {
+  const std::string why = input_file_problem(path);
+  if (!why.empty()) c.fail("app.gtsrb_list", "'" + path + "' " + why + "; accepted a GTSRB annotation file");
   std::ifstream in(path);
   if (!in) c.fail("app.gtsrb_list", "cannot read '" + path + "'");
   std::vector<SignEntry> v;

@@ -415,6 +415,12 @@ TEST(Hangs, ACounterThatMustWrapWithinTheMeasurementIsRefused) {
                  {"timer.counter_width_bits", "wraps after"});
   expect_refused(sc.run("vdma_frames", "--set frames.count=3 --set timer.counter_width_bits=16"),
                  {"timer.counter_width_bits", "'16'", "wraps after"});
+  // The design's own parameter section for its timer: the builder names that key.
+  expect_refused(sc.run("stereo", small + " --set bd.timer0.params=my_timer --set my_timer.counter_width_bits=8"),
+                 {"my_timer.counter_width_bits", "'8'", "wraps after"});
+  expect_refused(sc.run("vdma_frames", "--set frames.count=3 --set bd.timer0.params=my_timer"
+                                       " --set my_timer.counter_width_bits=16"),
+                 {"my_timer.counter_width_bits", "'16'", "wraps after"});
 }
 
 TEST(Hangs, ACounterThatWrapsDuringTheRunFailsItAndInvalidatesItsMetrics) {
@@ -453,6 +459,13 @@ TEST(InputFiles, ABadCameraImageIsOneMessageNamingTheKey) {
     EXPECT_EQ(r.out.find("libpng"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("E549"), std::string::npos) << r.out;
   }
+}
+
+TEST(InputFiles, AFolderWhereAFileIsExpectedIsNamedAsSuch) {
+  const std::string dir = sc.tmp("list_dir");
+  mkdir(dir.c_str(), 0755);
+  expect_refused(sc.run("cca2d", "--set app.input=gtsrb_list --set app.gtsrb_list=" + dir),
+                 {"app.gtsrb_list", dir, "is a directory"});
 }
 
 TEST(InputFiles, ABadImageOfAnySystemIsOneMessageNamingTheKey) {
