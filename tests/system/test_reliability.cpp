@@ -47,8 +47,26 @@ size_t lines(const std::string& out) {
     if (!l.empty()) ++n;
   return n;
 }
+// The output without AddressSanitizer's notice about an exception leaving a SystemC thread's
+// stack (its three lines; printed only in a sanitizer build).
+std::string without_sanitizer_notice(const std::string& out) {
+  std::istringstream in(out);
+  std::string kept, l;
+  int skip = 0;
+  while (std::getline(in, l)) {
+    if (l.find("ASan is ignoring requested __asan_handle_no_return") != std::string::npos) skip = 3;
+    if (skip > 0) {
+      --skip;
+      continue;
+    }
+    kept += l + "\n";
+  }
+  return kept;
+}
 // The run was refused with one message that contains every one of `parts`; nothing simulated.
-void expect_refused(const Result& r, const std::vector<std::string>& parts) {
+void expect_refused(const Result& res, const std::vector<std::string>& parts) {
+  Result r = res;
+  r.out = without_sanitizer_notice(res.out);
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_EQ(lines(r.out), 1u) << r.out;
   for (const auto& p : parts) EXPECT_NE(r.out.find(p), std::string::npos) << p << " in: " << r.out;
