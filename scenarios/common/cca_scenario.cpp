@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "platform/sim/image_read.h"
+#include "platform/sim/output_file.h"
 #include "platform/sim/stats.h"
 
 namespace zvp {
@@ -43,6 +44,8 @@ struct SignEntry {
 };
 
 std::vector<SignEntry> read_sign_list(Config& c, const std::string& path) {
+  const std::string why = input_file_problem(path);
+  if (!why.empty()) c.fail("app.gtsrb_list", "'" + path + "' " + why + "; accepted a GTSRB annotation file");
   std::ifstream in(path);
   if (!in) c.fail("app.gtsrb_list", "cannot read '" + path + "'");
   std::vector<SignEntry> v;
@@ -104,6 +107,8 @@ CcaFrameKeys read_cca_frame_keys(Config& c, const std::vector<std::string>& inpu
                             "blue by ratio: R or B > 1.6 x the other two)") == "chroma";
   }
   k.pgm = c.get_path("app.pgm", "", pgm_desc);
+  if (!k.pgm.empty() && k.input != "pgm")
+    c.fail("app.pgm", "only with app.input = pgm (app.input = " + k.input + " ignores it)");
   k.check_input = c.get_bool("app.check_input", true, check_desc);
   return k;
 }
