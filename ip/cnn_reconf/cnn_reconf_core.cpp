@@ -413,10 +413,10 @@ void CnnReconfCore::issue_window(uint64_t cycle) {
 // Window values from the RegArray: line K-1-s holds window row s, word j-x holds column x.
 // Recognize-borders masking: rows/columns outside the ifmap (padding, or the neighbouring frame)
 // and ifmaps beyond M read as zero.
-void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out) {
+template <class F>
+void CnnReconfCore::for_each_window_column(int y0, int x0, int j, F&& f) const {
   const unsigned k = lp_.k, tm = tm_, line = k * tm;
   const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
-  std::fill(win_.begin(), win_.end(), int16_t{0});
   for (unsigned s = 0; s < k; ++s) {
     const int y = y0 + static_cast<int>(s);
     if (y < 0 || y >= h) continue;
@@ -424,11 +424,18 @@ void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* 
     for (unsigned t = 0; t < k; ++t) {
       const int x = x0 + static_cast<int>(t);
       if (x < 0 || x >= w) continue;
-      const uint8_t* src = lbase + (j - x) * tm;
-      const uint16_t* dst = &wdest_[s * k + t];
-      for (unsigned m = 0; m < mv; ++m) win_[dst[m * kk_]] = src[m];
+      f(s, t, lbase + (j - x) * tm);
     }
   }
+}
+
+void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out) {
+  const unsigned k = lp_.k;
+  std::fill(win_.begin(), win_.end(), int16_t{0});
+  for_each_window_column(y0, x0, j, [&](unsigned s, unsigned t, const uint8_t* src) {
+    const uint16_t* dst = &wdest_[s * k + t];
+    for (unsigned m = 0; m < mv; ++m) win_[dst[m * kk_]] = src[m];
+  });
   // T_N CEs x ConvMACs.
   const int16_t* bank = kbank_[ws_ & 1].data();
   for (unsigned n = 0; n < cfg_.t_n; ++n) {
@@ -445,22 +452,13 @@ void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* 
 // The same masking as convmac_window; each CE's total in its first ConvMAC output (the sums are
 // exact in 32 bits: at most 100 products of an 8-bit value and an 8-bit coefficient).
 void CnnReconfCore::dot_window(int y0, int x0, int j, unsigned mv, int32_t* out) {
-  const unsigned k = lp_.k, tm = tm_, line = k * tm, len = dot_len_;
-  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  const unsigned k = lp_.k, tm = tm_, len = dot_len_;
   int16_t* win = wdot_.data();
   std::fill_n(win, len, int16_t{0});
-  for (unsigned s = 0; s < k; ++s) {
-    const int y = y0 + static_cast<int>(s);
-    if (y < 0 || y >= h) continue;
-    const uint8_t* lbase = &ra_[(k - 1 - s) * line];
-    for (unsigned t = 0; t < k; ++t) {
-      const int x = x0 + static_cast<int>(t);
-      if (x < 0 || x >= w) continue;
-      const uint8_t* src = lbase + (j - x) * tm;
-      int16_t* dst = win + (s * k + t) * tm;
-      for (unsigned m = 0; m < mv; ++m) dst[m] = src[m];
-    }
-  }
+  for_each_window_column(y0, x0, j, [&](unsigned s, unsigned t, const uint8_t* src) {
+    int16_t* dst = win + (s * k + t) * tm;
+    for (unsigned m = 0; m < mv; ++m) dst[m] = src[m];
+  });
   const int16_t* bank = kdot_[ws_ & 1].data();
   std::fill_n(out, cfg_.t_n * cms_, int32_t{0});
   for (unsigned n = 0; n < cfg_.t_n; ++n) {

@@ -169,6 +169,10 @@ class CnnReconfCore final : public Tickable {
   void issue_window(uint64_t cycle);
   // The T_N CE totals of the window at (y0, x0), newest column j, mv ifmaps valid, into `out`
   // (T_N x ConvMACs): through the ConvMAC slots (netlist_eval) or as dense dot products.
+  // Calls f(s, t, src) for each window position (row s, column t) inside the ifmap; src points
+  // at that position's T_M ifmap words in the RegArray.
+  template <class F>
+  void for_each_window_column(int y0, int x0, int j, F&& f) const;
   void convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out);
   void dot_window(int y0, int x0, int j, unsigned mv, int32_t* out);
   void advance_window_pointer();

@@ -31,6 +31,7 @@
 #include "platform/ps7/a9_iss.h"
 #include "platform/ps7/zynq_ps.h"
 #include "platform/sim/config.h"
+#include "tests/support/stereo_test_images.h"
 
 namespace zvp {
 namespace {
@@ -48,19 +49,13 @@ bool iss_ready() {
          stat(kFcElf.c_str(), &st) == 0 && stat(kIimElf.c_str(), &st) == 0;
 }
 
-std::vector<uint8_t> load_gray(const std::string& name, unsigned& w, unsigned& h) {
-  const std::string path = std::string(ZVP_TEST_DATA) + "/stereo/" + name;
-  cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw std::runtime_error("cannot read " + path);
-  w = static_cast<unsigned>(m.cols), h = static_cast<unsigned>(m.rows);
-  return std::vector<uint8_t>(m.data, m.data + m.total());
-}
+using test::load_stereo_gray;
 
 // The golden algorithm's Tsukuba map (dmax 15), nearest-neighbour scaled to 640x480.
 std::vector<uint8_t> tsukuba_map_640x480() {
   unsigned w, h;
-  const auto left = load_gray("tsukuba_left.png", w, h);
-  const auto right = load_gray("tsukuba_right.png", w, h);
+  const auto left = load_stereo_gray("tsukuba_left.png", w, h);
+  const auto right = load_stereo_gray("tsukuba_right.png", w, h);
   StereoParams p;
   p.dmax = kDmax;
   std::vector<uint8_t> disp = stereo_disparity(left.data(), right.data(), w, h, p);
@@ -268,7 +263,7 @@ TEST(IssIim, CompiledSoftwareIntegralImageIsBitExactAndCounted) {
   if (!iss_ready()) GTEST_SKIP() << "no ARM firmware or ISS in this build (gcc-arm-none-eabi, libunicorn-dev)";
   Rig rig;
   unsigned m, n;
-  const std::vector<uint8_t> img = load_gray("tsukuba_left.png", m, n);
+  const std::vector<uint8_t> img = load_stereo_gray("tsukuba_left.png", m, n);
   std::vector<uint32_t> native(size_t{m} * n);
   const SwIimCounts c = software_integral_image(img.data(), m, native.data(), m, m, n);
   ASSERT_GT(native.back(), 0u);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "firmware/kernels/stereo_refine.h"
+#include "tests/support/stereo_test_images.h"
 #ifdef ZVP_HAVE_STEREO_ALGO
 #include "ip/stereo/stereo_algo.h"
 #endif
@@ -19,13 +20,7 @@
 namespace zvp {
 namespace {
 
-std::vector<uint8_t> load_gray(const std::string& name, unsigned& w, unsigned& h) {
-  const std::string path = std::string(ZVP_TEST_DATA) + "/stereo/" + name;
-  cv::Mat m = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw std::runtime_error("cannot read " + path);
-  w = static_cast<unsigned>(m.cols), h = static_cast<unsigned>(m.rows);
-  return std::vector<uint8_t>(m.data, m.data + m.total());
-}
+using test::load_stereo_gray;
 
 // Random map with runs of holes, values 0..dmax, many repeated matches.
 std::vector<uint8_t> random_map(unsigned w, unsigned h, unsigned dmax, double p_invalid,
@@ -49,8 +44,8 @@ const std::vector<uint8_t>& tsukuba_disparity(unsigned& w, unsigned& h,
   static std::vector<uint8_t> disp;
   static std::vector<uint32_t> sc;
   if (disp.empty()) {
-    const auto left = load_gray("tsukuba_left.png", sw, sh);
-    const auto right = load_gray("tsukuba_right.png", sw, sh);
+    const auto left = load_stereo_gray("tsukuba_left.png", sw, sh);
+    const auto right = load_stereo_gray("tsukuba_right.png", sw, sh);
     StereoParams p;
     p.dmax = 15;
     disp = stereo_disparity(left.data(), right.data(), sw, sh, p, &sc);
