@@ -75,8 +75,46 @@ void IssParams::read(Config& c, const std::string& s, const std::string& default
   l2_hit_cycles = c.get_double(s + ".iss_l2_hit_cycles", l2_hit_cycles, 0, 1000,
                                "cycles an L1 load miss that hits in L2 adds (estimate, see a9_iss.cpp)");
   line_buffers = static_cast<unsigned>(c.get_int(s + ".iss_line_buffers", line_buffers, 1, 64,
-                                                 "line write-backs and store-miss fills in flight (UG585 "
-                                                 "chapter 3: four outstanding write misses)"));
+                                                 "line write-backs in flight (Cortex-A9 TRM, AXI master 0 "
+                                                 "attributes: four evictions)"));
+  // Memory-level parallelism. Cortex-A9 TRM (r2p0 DDI 0388E "Data prefetching and
+  // monitoring"; r4p1 DDI 0388I "Data prefetching"): the L1 data prefetcher, enabled by ACTLR
+  // bit 2, watches the data cache's misses, prefetches independent streams (two in the r2p0
+  // text, up to eight in r4p1; the Zynq's r3p0 is taken with two), ascending or descending
+  // with a stride of at most 8 lines, starts after a few misses on the pattern, goes on while
+  // the program hits the prefetched lines and stops at a 4 KB page boundary; its lines may be
+  // dropped before allocation. The TRM gives neither the number of misses that confirm a
+  // stream nor how far ahead it fetches: three misses (two equal strides) and two lines,
+  // estimates not fitted to a thesis figure. The AXI master 0 attributes (read issuing
+  // capability: six linefill reads) bound the line reads in flight. The PL310 (L2C-310 TRM
+  // r3p2, auxiliary control bit 28 = data prefetch, aliased in the prefetch control register
+  // at 0xF60 with the prefetch offset in bits 4:0 and double linefill in bit 30) fetches the
+  // next line (plus the offset) of each read request into L2, within its 4 KB page. The
+  // Xilinx standalone BSP's boot.S sets ACTLR bits 2 (D-side prefetch), 1 (L2 prefetch hint),
+  // 6 (SMP) and 0 (maintenance broadcast), ORs 0x72360000 into the PL310 auxiliary control
+  // (early BRESP, instruction and data prefetch, round-robin replacement, parity, event bus,
+  // 64 KB ways) and leaves the prefetch control register at its reset value (offset 0, double
+  // linefill off): the defaults below. The A9 is non-blocking (hit under miss, several
+  // linefills outstanding) but a demand miss here waits (see a9_iss.h).
+  linefills = static_cast<unsigned>(c.get_int(s + ".iss_linefills", linefills, 1, 64,
+                                              "line reads in flight: store-miss fills and prefetches (Cortex-A9 "
+                                              "TRM, AXI master 0 attributes: six linefill reads)"));
+  l1_prefetch = on_off("iss_l1_prefetch", l1_prefetch,
+                       "the A9's L1 data prefetcher (ACTLR bit 2, which the Xilinx BSP's boot code sets): on or off");
+  prefetch.streams = static_cast<unsigned>(c.get_int(s + ".iss_prefetch_streams", prefetch.streams, 1, 16,
+                                                     "data streams the L1 prefetcher tracks (Cortex-A9 TRM r2p0: two)"));
+  prefetch.depth = static_cast<unsigned>(c.get_int(s + ".iss_prefetch_depth", prefetch.depth, 1, 16,
+                                                   "lines the L1 prefetcher fetches ahead of the program (estimate: "
+                                                   "the TRM does not give it)"));
+  l2_prefetch = on_off("iss_l2_prefetch", l2_prefetch,
+                       "the PL310's data prefetch (auxiliary control bit 28, which the Xilinx BSP's boot code "
+                       "sets): on or off");
+  l2_prefetch_offset = static_cast<unsigned>(c.get_int(s + ".iss_l2_prefetch_offset", l2_prefetch_offset, 0, 31,
+                                                       "PL310 prefetch offset, prefetch control bits 4:0 (reset "
+                                                       "and BSP: 0, the next line)"));
+  if (l2_prefetch_offset > 7 && l2_prefetch_offset % 8 != 7)
+    c.fail(s + ".iss_l2_prefetch_offset", std::to_string(l2_prefetch_offset) +
+                                              " is not a PL310 prefetch offset (accepted: 0-7, 15, 23, 31)");
   branch_prediction = on_off("iss_branch_prediction", branch_prediction,
                              "ISS branch prediction: on (GHB, BTAC, return stack; a misprediction costs "
                              "cpu.mispredict_penalty) or off (every branch predicted)");
@@ -153,16 +191,20 @@ void A9Iss::report(const Stats& st, StatsRegistry& reg, const std::string& pre) 
   v("ipc", st.cycles ? double(st.instructions) / double(st.cycles) : 0.0, "ratio", "instructions per cycle");
   v("blocks_decoded", double(st.blocks_decoded), "count", "basic blocks decoded and costed");
   v("l1d_hits", double(st.l1_hits), "count", "L1 data cache hits (loads and stores to the DDR)");
-  v("l1d_misses", double(st.l1_misses), "count", "L1 data cache misses");
+  v("l1d_misses", double(st.l1_misses), "count", "L1 data cache misses of the program's loads and stores");
   v("l1d_hit_rate", ratio(st.l1_hits, st.l1_misses), "ratio", "L1 data cache hits / accesses");
   v("l1d_writebacks", double(st.l1_writebacks), "count", "dirty L1 lines written back to L2");
   v("l2_hits", double(st.l2_hits), "count", "L2 hits (L1 misses and L1 write-backs)");
-  v("l2_misses", double(st.l2_misses), "count", "L2 misses");
+  v("l2_misses", double(st.l2_misses), "count", "L2 misses (prefetches apart)");
   v("l2_hit_rate", ratio(st.l2_hits, st.l2_misses), "ratio", "L2 hits / accesses");
   v("l2_writebacks", double(st.l2_writebacks), "count", "dirty L2 lines written back to the DDR");
   v("ddr_read_bytes", double(st.ddr_read_bytes), "B", "line fills the CPU read from the DDR");
   v("ddr_write_bytes", double(st.ddr_write_bytes), "B", "write-backs the CPU wrote to the DDR");
   v("mem_stall_cycles", st.mem_stall_cycles, "cycles", "cycles waiting for L2 hits and DDR line fills");
+  v("l1_prefetches", double(st.l1_prefetches), "count", "lines the L1 data prefetcher fetched");
+  v("l2_prefetches", double(st.l2_prefetches), "count", "lines the PL310's data prefetch fetched from the DDR");
+  v("prefetches_dropped", double(st.prefetches_dropped), "count", "prefetches dropped (no line buffer free)");
+  v("prefetch_hits", double(st.prefetch_hits), "count", "loads that found a prefetched line arriving");
   v("cond_branches", double(st.cond_branches), "count", "conditional branches executed");
   v("indirect_branches", double(st.indirect_branches), "count", "indirect branches and returns taken");
   v("mispredictions", double(st.mispredictions), "count", "branches the predictor got wrong");
@@ -481,6 +523,18 @@ struct A9Iss::Impl {
   // Timing-only caches and the branch predictor.
   CacheTags l1, l2;
   A9BranchPredictor bp;
+  A9Prefetcher pf;
+  // Lines a prefetch is bringing (by line number): into L1 by the L1 prefetcher or into L2
+  // only by the PL310; from the DDR (done when the posted transfer is) or from L2 (at `ready`,
+  // in CPU cycles). Dropped once a load found them, or when long past.
+  struct Arriving {
+    bool l1 = false, ddr = false;
+    double ready = 0;  // L2: when the line is in L1; DDR: when the read was posted
+  };
+  std::unordered_map<uint32_t, Arriving> arriving;
+  std::vector<uint32_t> pf_lines;
+  // Tag look-ups the prefetches made (the statistics count the program's accesses only).
+  uint64_t l1_pf_allocs = 0, l2_pf_hits = 0, l2_pf_misses = 0;
   uint32_t last_line = ~0u;  // the line of the last access (it is in L1) ...
   bool last_dirty = false;   // ... and whether that access wrote it
   uint64_t last_hits = 0;    // accesses to that line, not looked up again
@@ -506,14 +560,15 @@ struct A9Iss::Impl {
 
   Impl(const IssParams& pp, const CpiTable& c, ElfImage i, SparseMemory& d)
       : p(pp), cpi(c), img(std::move(i)), dram(d), l1(pp.l1d_kb * 1024, pp.l1d_ways, kLine),
-        l2(pp.l2_kb * 1024, pp.l2_ways, kLine), bp(pp.bp) {}
+        l2(pp.l2_kb * 1024, pp.l2_ways, kLine), bp(pp.bp), pf(pp.prefetch) {}
 
+  sc_core::sc_time ahead() const { return sc_core::sc_time(local * period_s, sc_core::SC_SEC); }
   // The L2's line transfers on the DDR port: posted `local` cycles ahead (SystemC time is
   // behind the CPU's), a fill after bringing SystemC time to the CPU's.
   void post_line(uint32_t addr, bool write) {
     (write ? st.ddr_write_bytes : st.ddr_read_bytes) += kLine;
     const sc_core::sc_time w =
-        hal->l2_post(addr, write, p.line_buffers, sc_core::sc_time(local * period_s, sc_core::SC_SEC));
+        hal->l2_post(addr, write, write ? p.line_buffers : p.linefills, ahead());
     if (w == sc_core::SC_ZERO_TIME) return;
     // Every buffer was busy: SystemC time caught up with the CPU's and the CPU waited on.
     const double waited = w.to_seconds() / period_s;
@@ -538,6 +593,90 @@ struct A9Iss::Impl {
     const CacheTags::Access r = l2.access(line_addr, true);
     if (r.writeback) post_line(r.victim, true);
   }
+  // A load found line `ln` arriving: it waits for the rest of the transfer.
+  void await(uint32_t ln, bool load) {
+    auto it = arriving.find(ln);
+    if (it == arriving.end()) return;
+    const Arriving x = it->second;
+    arriving.erase(it);
+    if (!load) return;  // a store goes into the store buffer
+    ++st.prefetch_hits;
+    if (x.ddr) {
+      if (hal->l2_busy(uint64_t(ln) << kLineShift, ahead())) {
+        sync();
+        const sc_core::sc_time t0 = sc_core::sc_time_stamp();
+        hal->l2_wait(uint64_t(ln) << kLineShift);
+        const double stall = (sc_core::sc_time_stamp() - t0).to_seconds() / period_s;
+        st.mem_stall_cycles += stall;
+        cycles += stall;
+        st.cycles = static_cast<uint64_t>(cycles + 0.5);
+      }
+    } else if (x.ready > cycles + local) {
+      st.mem_stall_cycles += x.ready - (cycles + local);
+      local = x.ready - cycles;
+    }
+    if (x.l1 && p.l1_prefetch) pf.used(ln << kLineShift, pf_lines);
+  }
+  // A prefetch read of `line` from the DDR (false: no line buffer free, dropped).
+  bool prefetch_read(uint32_t line, bool into_l1) {
+    if (!hal->l2_try_post(line, p.linefills, ahead())) {
+      ++st.prefetches_dropped;
+      return false;
+    }
+    st.ddr_read_bytes += kLine;
+    arriving[line >> kLineShift] = Arriving{into_l1, true, cycles + local};
+    return true;
+  }
+  // The PL310's data prefetch on a read request for `line`: the next line plus the offset,
+  // within the 4 KB page, into L2 if it is not there.
+  void l2_prefetch(uint32_t line) {
+    if (!p.l2 || !p.l2_prefetch) return;
+    const uint32_t next = line + (p.l2_prefetch_offset + 1) * kLine;
+    if ((next ^ line) & ~0xFFFu || next >= dram.size() || l2.contains(next)) return;
+    const CacheTags::Access r = l2.access(next, false);
+    ++l2_pf_misses;
+    if (r.writeback) post_line(r.victim, true);
+    if (prefetch_read(next, false)) ++st.l2_prefetches;
+    else l2.invalidate(next);
+  }
+  // The L1 prefetcher's lines (pf_lines): each allocated in L1 and read through L2.
+  void l1_prefetches() {
+    for (size_t k = 0; k < pf_lines.size(); ++k) {
+      const uint32_t line = pf_lines[k];
+      if (line >= dram.size() || l1.contains(line)) continue;
+      const CacheTags::Access r = l1.access(line, false);
+      ++l1_pf_allocs;
+      if (r.writeback) to_l2(r.victim);
+      ++st.l1_prefetches;
+      const auto was = arriving.find(line >> kLineShift);  // the PL310 is already bringing it
+      if (was != arriving.end()) {
+        was->second.l1 = true;
+        continue;
+      }
+      if (p.l2) {
+        const CacheTags::Access r2 = l2.access(line, false);
+        ++(r2.hit ? l2_pf_hits : l2_pf_misses);
+        if (r2.writeback) post_line(r2.victim, true);
+        l2_prefetch(line);
+        if (r2.hit) {
+          arriving[line >> kLineShift] = Arriving{true, false, cycles + local + p.l2_hit_cycles};
+          continue;
+        }
+      }
+      if (!prefetch_read(line, true)) {
+        l1.invalidate(line);
+        if (p.l2) l2.invalidate(line);
+        --st.l1_prefetches;
+      }
+    }
+    pf_lines.clear();
+    // Lines no load asked for: forgotten once long past (a line transfer takes far less).
+    if (arriving.size() > 1024) {
+      const double old = cycles + local - 1e6;
+      for (auto it = arriving.begin(); it != arriving.end();)
+        it = it->second.ready < old ? arriving.erase(it) : std::next(it);
+    }
+  }
   // One load or store to the DDR range.
   void data_access(uint32_t a, bool write) {
     const uint32_t ln = a >> kLineShift;
@@ -548,8 +687,13 @@ struct A9Iss::Impl {
     last_line = ln;
     last_dirty = write;
     const CacheTags::Access r = l1.access(a, write);
-    if (r.hit) return;
+    if (r.hit) {
+      if (!arriving.empty()) await(ln, !write);
+      if (!pf_lines.empty()) l1_prefetches();
+      return;
+    }
     if (r.writeback) to_l2(r.victim);
+    if (!write && p.l1_prefetch) pf.miss(a, pf_lines);
     const uint32_t line = ln << kLineShift;
     if (p.l2) {
       const CacheTags::Access r2 = l2.access(line, false);
@@ -558,10 +702,18 @@ struct A9Iss::Impl {
         local += p.l2_hit_cycles;
         st.mem_stall_cycles += p.l2_hit_cycles;
       }
-      if (r2.hit) return;
+      if (r2.hit) {
+        if (!arriving.empty()) await(ln, !write);
+        l2_prefetch(line);
+        if (!pf_lines.empty()) l1_prefetches();
+        return;
+      }
     }
-    if (write) post_line(line, false);  // the store buffer goes on: the line comes meanwhile
+    // A store: the store buffer goes on, the line comes meanwhile.
+    if (write) post_line(line, false);
     else fill_line(line);
+    l2_prefetch(line);
+    if (!pf_lines.empty()) l1_prefetches();
   }
   // PL310 maintenance by PA, applied to the L1 line as well (the BSP does the CP15 operation on
   // the same line beside it).
@@ -1037,10 +1189,10 @@ const A9Iss::Stats& A9Iss::stats() const {
   Impl& s = *impl_;
   for (auto& b : s.blocks) s.count_runs(b.second);
   s.st.l1_hits = s.l1.hits + s.last_hits;
-  s.st.l1_misses = s.l1.misses;
+  s.st.l1_misses = s.l1.misses - s.l1_pf_allocs;
   s.st.l1_writebacks = s.l1.writebacks;
-  s.st.l2_hits = s.l2.hits;
-  s.st.l2_misses = s.l2.misses;
+  s.st.l2_hits = s.l2.hits - s.l2_pf_hits;
+  s.st.l2_misses = s.l2.misses - s.l2_pf_misses;
   s.st.l2_writebacks = s.l2.writebacks;
   return s.st;
 }

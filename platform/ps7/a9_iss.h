@@ -32,10 +32,16 @@
 // - The simulator-control device (sim_ctrl.h, 0xFB00_0000): the debugger's channel through
 //   which the firmware's Hal (firmware/hal/hal_arm.h) asks for what the native Hal does at no
 //   cost: DRAM loads and reads, the simulation time, phases, progress, marks, the run's inputs.
-// Not modelled: instruction fetch (always an L1-I hit), the prefetchers, the L1 line fill
-// buffers' overlap of load misses (a load that misses waits), CP15 cache maintenance by
-// set/way and the PL310 operations by way, the private timer and its interrupt, GP1, the
-// UART's baud rate. Memory hooks see the accesses of a block after the block's issue cycles
+// - Prefetchers (cpu.iss_l1_prefetch, cpu.iss_l2_prefetch; sources in IssParams::read): the
+//   A9's L1 data prefetcher (A9Prefetcher) fetches the lines of a detected load stream ahead
+//   into L1 (through L2) and the PL310 fetches the line after each read request into L2, both
+//   in the background on the posted line reads (`linefills` in flight; a prefetch that finds
+//   none free is dropped). A load to a line still arriving waits for the rest of its transfer.
+// Not modelled: instruction fetch (always an L1-I hit), the overlap of demand load misses (a
+// load that misses waits; the A9 goes on until an instruction needs the data, which the
+// memory hook cannot see), the L2 prefetch hints (ACTLR bit 1) and the PL310's double
+// linefill, CP15 cache maintenance by set/way and the PL310 operations by way, the private
+// timer and its interrupt, GP1, the UART's baud rate. Memory hooks see the accesses of a block after the block's issue cycles
 // were charged: a miss is timed at the end of its block.
 #pragma once
 #include <cstdint>
@@ -69,7 +75,13 @@ struct IssParams {
   bool l2 = true;                 // cpu.iss_l2 (off: L1 misses go to the DDR)
   unsigned l1d_kb = 32, l1d_ways = 4, l2_kb = 512, l2_ways = 8;
   double l2_hit_cycles = 25;      // an L1 load miss that hits in L2, beyond the L1-hit latency
-  unsigned line_buffers = 4;      // posted line transfers in flight (write-backs, store fills)
+  unsigned line_buffers = 4;      // write-backs in flight
+  unsigned linefills = 6;         // posted line reads in flight (store-miss fills, prefetches)
+  // Prefetchers, as the Xilinx standalone BSP's boot code enables them (IssParams::read).
+  bool l1_prefetch = true;        // cpu.iss_l1_prefetch: the A9's L1 data prefetcher (ACTLR bit 2)
+  PrefetcherParams prefetch;
+  bool l2_prefetch = true;        // cpu.iss_l2_prefetch: the PL310's data prefetch (aux control bit 28)
+  unsigned l2_prefetch_offset = 0;  // PL310 prefetch control bits 4:0 (the line after the next `offset`)
   bool branch_prediction = true;  // cpu.iss_branch_prediction
   BranchPredictorParams bp;
   // Reads cpu.mode, cpu.elf (default `default_elf`) and cpu.iss_*.
@@ -140,6 +152,9 @@ class A9Iss {
     uint64_t l1_hits = 0, l1_misses = 0, l1_writebacks = 0, l2_hits = 0, l2_misses = 0, l2_writebacks = 0;
     uint64_t ddr_read_bytes = 0, ddr_write_bytes = 0;
     double mem_stall_cycles = 0;  // cycles the CPU waited for L2 hits and DDR line fills
+    // Prefetches: lines the L1 prefetcher and the PL310 fetched, those dropped (no line
+    // buffer free), demand accesses that found a prefetched line (in the cache or arriving).
+    uint64_t l1_prefetches = 0, l2_prefetches = 0, prefetches_dropped = 0, prefetch_hits = 0;
     // Branches: conditional and indirect ones (returns included) executed, mispredicted.
     uint64_t cond_branches = 0, indirect_branches = 0, mispredictions = 0;
   };

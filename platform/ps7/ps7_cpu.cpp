@@ -511,41 +511,82 @@ void Hal::l2_fill(uint64_t addr) {
   if (d > SC_ZERO_TIME) sc_core::wait(d);
 }
 
+Ps7Cpu::PostedLine* Ps7Cpu::free_line(bool write, unsigned buffers, const sc_time& at, uint64_t addr) {
+  unsigned busy = 0;
+  PostedLine* idle = nullptr;
+  for (auto& l : l2_lines_) {
+    if (l.busy && l.done_known && l.done <= at) l.busy = false;
+    if (l.busy) busy += l.write == write;
+    else if (!idle) idle = &l;
+  }
+  if (busy >= std::max(1u, buffers)) return nullptr;
+  if (idle) return idle;
+  l2_lines_.emplace_back();
+  l2_lines_.back().p.reset(line_payload(write, addr));
+  return &l2_lines_.back();
+}
+
+void Ps7Cpu::start_line(PostedLine& l, uint64_t addr, bool write, sc_time d) {
+  tlm::tlm_generic_payload& p = *l.p;
+  p.set_address(addr);
+  p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+  p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  (write ? st.dram_write_bytes : st.dram_read_bytes) += p_.cache_line;
+  l.busy = true;
+  l.write = write;
+  l.done_known = false;
+  tlm::tlm_phase ph = tlm::BEGIN_REQ;
+  if (m_ddr->nb_transport_fw(p, ph, d) == tlm::TLM_COMPLETED) {
+    l.done = sc_core::sc_time_stamp() + d;
+    l.done_known = true;
+  }
+}
+
 sc_time Hal::l2_post(uint64_t addr, bool write, unsigned buffers, const sc_time& ahead) {
   Ps7Cpu& c = cpu_;
   const sc_time t0 = sc_core::sc_time_stamp();
   sc_time d = ahead;
-  auto free_line = [&]() -> Ps7Cpu::PostedLine* {
-    const sc_time at = sc_core::sc_time_stamp() + d;
-    for (auto& l : c.l2_lines_)
-      if (l.busy && l.done_known && l.done <= at) l.busy = false;
-    for (auto& l : c.l2_lines_)
-      if (!l.busy) return &l;
-    if (c.l2_lines_.size() >= std::max(1u, buffers)) return nullptr;
-    c.l2_lines_.emplace_back();
-    c.l2_lines_.back().p.reset(c.line_payload(write, addr));
-    return &c.l2_lines_.back();
-  };
-  Ps7Cpu::PostedLine* l = free_line();
-  if (!l) {  // every buffer busy: the CPU waits for the first one to be done
-    wait_cycles(d / c.period_);
+  Ps7Cpu::PostedLine* l = c.free_line(write, buffers, t0 + d, addr);
+  while (!l) {  // every buffer busy: the CPU waits for the first one to be done
+    if (d > SC_ZERO_TIME) wait_cycles(d / c.period_);
     d = SC_ZERO_TIME;
     l2_drain_one();
-    l = free_line();
+    l = c.free_line(write, buffers, sc_core::sc_time_stamp(), addr);
   }
-  tlm::tlm_generic_payload& p = *l->p;
-  p.set_address(addr);
-  p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
-  p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-  (write ? c.st.dram_write_bytes : c.st.dram_read_bytes) += c.p_.cache_line;
-  l->busy = true;
-  l->done_known = false;
-  tlm::tlm_phase ph = tlm::BEGIN_REQ;
-  if (c.m_ddr->nb_transport_fw(p, ph, d) == tlm::TLM_COMPLETED) {
-    l->done = sc_core::sc_time_stamp() + d;
-    l->done_known = true;
-  }
+  c.start_line(*l, addr, write, d);
   return sc_core::sc_time_stamp() - t0;
+}
+
+bool Hal::l2_try_post(uint64_t addr, unsigned buffers, const sc_time& ahead) {
+  Ps7Cpu& c = cpu_;
+  Ps7Cpu::PostedLine* l = c.free_line(false, buffers, sc_core::sc_time_stamp() + ahead, addr);
+  if (!l) return false;
+  c.start_line(*l, addr, false, ahead);
+  return true;
+}
+
+bool Hal::l2_busy(uint64_t addr, const sc_time& ahead) {
+  const sc_time at = sc_core::sc_time_stamp() + ahead;
+  for (auto& l : cpu_.l2_lines_)
+    if (l.busy && l.p->get_address() == addr && !(l.done_known && l.done <= at)) return true;
+  return false;
+}
+
+void Hal::l2_wait(uint64_t addr) {
+  Ps7Cpu& c = cpu_;
+  while (true) {
+    const sc_time now = sc_core::sc_time_stamp();
+    Ps7Cpu::PostedLine* w = nullptr;
+    for (auto& l : c.l2_lines_)
+      if (l.busy && l.p->get_address() == addr) w = &l;
+    if (!w) return;
+    if (w->done_known && w->done <= now) {
+      w->busy = false;
+      return;
+    }
+    if (w->done_known) sc_core::wait(w->done - now, c.ddr_ev_);
+    else sc_core::wait(c.ddr_ev_);
+  }
 }
 
 void Hal::l2_drain_one() {

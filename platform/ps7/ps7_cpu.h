@@ -94,10 +94,16 @@ class Hal {
   // The L2 cache's own line transfers on the DDR port, at the line's address (the
   // instruction-set simulator's cache model; timing only, no data moves): l2_fill returns when
   // the line has been read; l2_post hands a read or write to one of `buffers` line buffers
-  // `ahead` after now and returns the time it waited (zero, or when every buffer was busy
-  // `ahead` and until one was free); l2_drain returns when every posted line is done.
+  // (reads and writes counted apart) `ahead` after now and returns the time it waited (zero,
+  // or when every buffer was busy `ahead` and until one was free); l2_try_post posts a read
+  // only if a buffer is free `ahead` (a prefetch, dropped otherwise); l2_busy says whether a
+  // posted transfer of the line at `addr` is not done `ahead` after now; l2_wait returns when
+  // it is done; l2_drain returns when every posted line is done.
   void l2_fill(uint64_t addr);
   sc_core::sc_time l2_post(uint64_t addr, bool write, unsigned buffers, const sc_core::sc_time& ahead);
+  bool l2_try_post(uint64_t addr, unsigned buffers, const sc_core::sc_time& ahead);
+  bool l2_busy(uint64_t addr, const sc_core::sc_time& ahead);
+  void l2_wait(uint64_t addr);
   void l2_drain();
 
   // Direct DRAM access for loading inputs before the measured part (a "JTAG download").
@@ -201,9 +207,13 @@ class Ps7Cpu final : public sc_core::sc_module {
   // each with the time its transfer is done (known once the response came).
   struct PostedLine {
     std::unique_ptr<tlm::tlm_generic_payload> p;
-    bool busy = false, done_known = false;
+    bool busy = false, done_known = false, write = false;
     sc_core::sc_time done;
   };
+  // A line buffer free `at` for a transfer in the direction of `write` (fewer than `buffers`
+  // of that direction busy), nullptr if there is none.
+  PostedLine* free_line(bool write, unsigned buffers, const sc_core::sc_time& at, uint64_t addr);
+  void start_line(PostedLine& l, uint64_t addr, bool write, sc_core::sc_time d);
   std::vector<PostedLine> l2_lines_;
   std::unique_ptr<tlm::tlm_generic_payload> l2_fill_;
   // A timing-only line transfer on the L2 port (cost-model streams and the ISS's lines).

@@ -85,6 +85,87 @@ bool CacheTags::invalidate(uint32_t addr) {
   return d;
 }
 
+A9Prefetcher::A9Prefetcher(const PrefetcherParams& p) : p_(p), s_(p.streams) {
+  if (!pow2(p.line) || !pow2(p.page) || p.page < p.line || !p.streams || !p.depth || !p.confirm || !p.max_stride)
+    throw std::invalid_argument("prefetcher: line and page sizes powers of two, at least one stream, line ahead, "
+                                "confirmation and line of stride");
+  shift_ = log2u(p.line);
+}
+
+void A9Prefetcher::run_ahead(Stream& s, std::vector<uint32_t>& out) {
+  const int32_t page_lines = int32_t(p_.page / p_.line);
+  auto page = [&](int32_t ln) { return ln >= 0 ? ln / page_lines : -1; };
+  while ((s.next - s.last) / s.stride <= int32_t(p_.depth)) {
+    if (s.next < 0 || page(s.next) != page(s.last)) {  // the page ends: the stream stops
+      s.valid = s.active = false;
+      return;
+    }
+    out.push_back(uint32_t(s.next) << shift_);
+    s.next += s.stride;
+  }
+}
+
+void A9Prefetcher::miss(uint32_t addr, std::vector<uint32_t>& out) {
+  const int32_t ln = int32_t(addr >> shift_);
+  ++clock_;
+  // A stream the miss continues (its next line on the stride) ...
+  for (Stream& s : s_)
+    if (s.valid && s.stride && ln == s.last + s.stride) {
+      s.last = ln;
+      s.used_at = clock_;
+      if (++s.count >= p_.confirm) {
+        if (!s.active || (s.next - ln) / s.stride < 1) s.next = ln + s.stride;
+        s.active = true;
+        run_ahead(s, out);
+      }
+      return;
+    }
+  // ... one it starts a new stride on (a miss within max_stride lines of its last) ...
+  for (Stream& s : s_) {
+    if (!s.valid) continue;
+    const int32_t d = ln - s.last;
+    if (d == 0) return;
+    if (uint32_t(d < 0 ? -d : d) <= p_.max_stride) {
+      s.stride = d;
+      s.count = 1;
+      s.active = false;
+      s.last = ln;
+      s.used_at = clock_;
+      if (s.count >= p_.confirm) {
+        s.next = ln + d;
+        s.active = true;
+        run_ahead(s, out);
+      }
+      return;
+    }
+  }
+  // ... or a new stream in place of the least recently used one.
+  Stream* v = &s_[0];
+  for (Stream& s : s_)
+    if (!s.valid || (v->valid && s.used_at < v->used_at)) {
+      v = &s;
+      if (!s.valid) break;
+    }
+  *v = Stream();
+  v->valid = true;
+  v->last = ln;
+  v->used_at = clock_;
+}
+
+void A9Prefetcher::used(uint32_t addr, std::vector<uint32_t>& out) {
+  const int32_t ln = int32_t(addr >> shift_);
+  ++clock_;
+  for (Stream& s : s_) {
+    if (!s.active) continue;
+    const int32_t d = ln - s.last;
+    if (d % s.stride || d / s.stride < 1 || (s.next - ln) / s.stride < 1) continue;
+    s.last = ln;
+    s.used_at = clock_;
+    run_ahead(s, out);
+    return;
+  }
+}
+
 A9BranchPredictor::A9BranchPredictor(const BranchPredictorParams& p) {
   if (!pow2(p.ghb_entries) || !pow2(p.btac_entries) || !p.return_stack)
     throw std::invalid_argument("branch predictor: GHB and BTAC entries must be powers of two, the return "

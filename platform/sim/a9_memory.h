@@ -13,6 +13,13 @@
 // cache (BTAC) for the targets of indirect branches, a return stack for returns. The GHB index
 // (the branch address xor the global history of as many outcomes as the index has bits) is the
 // classic gshare scheme: the TRM gives the sizes, not the index function.
+//
+// A9Prefetcher: the Cortex-A9's automatic L1 data prefetcher (ACTLR bit 2) as its TRM
+// describes it: it watches the data cache's line misses, detects streams of a regular stride
+// (ascending or descending, at most `max_stride` lines) after a few misses on the pattern,
+// then fetches ahead and goes on as long as the program keeps using the lines it fetched; it
+// stops at a 4 KB page boundary (the stream is trained again on the next page). How far
+// ahead it runs (`depth`) and how many misses confirm a stream are not in the TRM: parameters.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -52,6 +59,38 @@ struct BranchPredictorParams {
   unsigned ghb_entries = 4096;  // 2-bit counters (powers of two)
   unsigned btac_entries = 512;
   unsigned return_stack = 8;
+};
+
+struct PrefetcherParams {
+  unsigned streams = 2;     // streams tracked at once (least recently used one replaced)
+  unsigned depth = 2;       // lines fetched ahead of the program's last line on the stream
+  unsigned confirm = 2;     // equal strides (after the first miss) that start a stream
+  unsigned max_stride = 8;  // lines
+  unsigned line = 32, page = 4096;
+};
+
+class A9Prefetcher {
+ public:
+  explicit A9Prefetcher(const PrefetcherParams& p);
+  // A demand access missed the L1 at `addr`: trains the streams; appends the lines (first
+  // bytes) to fetch now to `out`.
+  void miss(uint32_t addr, std::vector<uint32_t>& out);
+  // The program used a line the prefetcher fetched: its stream goes on (lines to `out`).
+  void used(uint32_t addr, std::vector<uint32_t>& out);
+
+ private:
+  struct Stream {
+    bool valid = false;
+    int32_t last = 0, stride = 0, next = 0;  // line numbers; next: the first not yet fetched
+    unsigned count = 0;                     // equal strides seen
+    bool active = false;
+    uint64_t used_at = 0;
+  };
+  void run_ahead(Stream& s, std::vector<uint32_t>& out);
+  PrefetcherParams p_;
+  std::vector<Stream> s_;
+  unsigned shift_;
+  uint64_t clock_ = 0;
 };
 
 class A9BranchPredictor {

@@ -35,6 +35,8 @@ namespace {
 //         r11 = 0xF8F027F0 + [r0 + 12] (PL310 clean and invalidate by PA, or with -0x80
 //         invalidate by PA); for each of the N lines: str line, [r11]; then cache sync
 //         (str r2, 0xF8F02730); b exit   (the BSP's Xil_DCacheFlushRange / InvalidateRange)
+//   0x14c stream: bl setup; loop: ldr r3, [r8], r1; add r4, r4, #1 (x8, each on the last);
+//         subs r2; bne loop; b exit   (a load stream with work between the loads)
 const uint32_t kProgram[] = {
     0xee110f50, 0xe380060f, 0xee010f50, 0xe3a00101, 0xeee80a10, 0xe3080000, 0xe3400010, 0xe5902000,
     0xe5901004, 0xe5908008, 0xe3a03000, 0xe3a04000, 0xe3a05000, 0xe3a06000, 0xe12fff1e, 0xe3a00018,
@@ -46,12 +48,22 @@ const uint32_t kProgram[] = {
     0xe1a06007, 0xe12fff17, 0xe2522001, 0x1afffff9, 0xeaffffd1, 0xe2522001, 0x1afffff6, 0xeaffffce,
     0xebffffbe, 0xe1a09008, 0xe1a0a002, 0xe4893020, 0xe25aa001, 0x1afffffc, 0xe302b7f0, 0xe34fb8f0,
     0xe590c00c, 0xe08bb00c, 0xe1a09008, 0xe58b9000, 0xe2899020, 0xe2522001, 0x1afffffb, 0xe302b730,
-    0xe34fb8f0, 0xe58b2000, 0xeaffffbb,
+    0xe34fb8f0, 0xe58b2000, 0xeaffffbb, 0xebffffab, 0xe6983001, 0xe2844001, 0xe2844001, 0xe2844001,
+    0xe2844001, 0xe2844001, 0xe2844001, 0xe2844001, 0xe2844001, 0xe2522001, 0x1afffff4, 0xeaffffae,
 };
 constexpr uint32_t kCode = 0x00100000, kParams = 0x00108000, kBuffer = 0x01000000;
 enum Entry : uint32_t {
-  kChain = 0x4c, kPairs = 0x6c, kNeon = 0x8c, kLoad = 0xa4, kIndAlt = 0xb8, kIndSame = 0xc8, kFlush = 0x100
+  kChain = 0x4c, kPairs = 0x6c, kNeon = 0x8c, kLoad = 0xa4, kIndAlt = 0xb8, kIndSame = 0xc8, kFlush = 0x100,
+  kStream = 0x14c
 };
+
+// The caches without the prefetchers (each miss on its own).
+IssParams no_prefetch() {
+  IssParams p;
+  p.l1_prefetch = false;
+  p.l2_prefetch = false;
+  return p;
+}
 
 using Rig = test::PsRig;
 
@@ -135,8 +147,8 @@ TEST(IssTiming, CacheMissingLoopAgainstL1ResidentLoop) {
   rig.ps->cpu.set_firmware([&](Hal& hal) {
     r1 = run(hal, *rig.ps, kLoad, kN1, 0);
     r2 = run(hal, *rig.ps, kLoad, kN2, 0);
-    m1 = run(hal, *rig.ps, kLoad, kM1, 32);
-    m2 = run(hal, *rig.ps, kLoad, kM2, 32);
+    m1 = run(hal, *rig.ps, kLoad, kM1, 32, no_prefetch());
+    m2 = run(hal, *rig.ps, kLoad, kM2, 32, no_prefetch());
     off1 = run(hal, *rig.ps, kLoad, kM1, 32, no_caches);
     off2 = run(hal, *rig.ps, kLoad, kM2, 32, no_caches);
   });
@@ -149,8 +161,8 @@ TEST(IssTiming, CacheMissingLoopAgainstL1ResidentLoop) {
   EXPECT_EQ(r2.l1_misses, r1.l1_misses);
   // Caches off: every access at the L1-hit latency, the same 2 cycles at any stride.
   EXPECT_DOUBLE_EQ(per_iteration(off1, off2, kM1, kM2), 2.0);
-  // Missing: each extra load misses L1 and L2: 2 + 25 (the L2 lookup) + the line fill from
-  // the DDR model, which the CPU waits for (mem_stall_cycles counts both).
+  // Missing (prefetchers off): each extra load misses L1 and L2: 2 + 25 (the L2 lookup) + the
+  // line fill from the DDR model, which the CPU waits for (mem_stall_cycles counts both).
   const double n = kM2 - kM1;
   EXPECT_EQ(m2.l1_misses - m1.l1_misses, kM2 - kM1);
   EXPECT_EQ(m2.l2_misses - m1.l2_misses, kM2 - kM1);
@@ -164,6 +176,87 @@ TEST(IssTiming, CacheMissingLoopAgainstL1ResidentLoop) {
   EXPECT_LT(stall, 25.0 + 100.0);
   std::printf("L2-missing load: %.2f cycles per iteration (%.2f waiting for the L2 and the DDR)\n",
               per_iteration(m1, m2, kM1, kM2), stall);
+}
+
+// The stream loop: ldr + add (load/store and ALU pipes) at cycle 0, the seven other adds of
+// the chain at cycles 1-7, the eighth with subs at 7, bne at 8, the taken branch ends the
+// group: 9 cycles per iteration when the load hits (checked with the caches off).
+// Runs of 10 and 30 pages of 4 KB (so the differences are whole pages).
+constexpr uint32_t kPage = 4096;
+
+TEST(IssTiming, L1PrefetcherHidesAStreamsMisses) {
+  if (!iss_ready()) GTEST_SKIP() << "built without the ISS (libunicorn-dev, libcapstone-dev)";
+  Rig rig;
+  // A 4-byte stride: 8 loads per line, 1024 per page.
+  constexpr uint32_t kP1 = 10 * kPage / 4, kP2 = 30 * kPage / 4, kPages = 20;
+  A9Iss::Stats h1, h2, o1, o2, p1, p2;
+  IssParams no_caches;
+  no_caches.caches = false;
+  IssParams l1_only;
+  l1_only.l2_prefetch = false;
+  rig.ps->cpu.set_firmware([&](Hal& hal) {
+    h1 = run(hal, *rig.ps, kStream, kP1, 4, no_caches);
+    h2 = run(hal, *rig.ps, kStream, kP2, 4, no_caches);
+    o1 = run(hal, *rig.ps, kStream, kP1, 4, no_prefetch());
+    o2 = run(hal, *rig.ps, kStream, kP2, 4, no_prefetch());
+    p1 = run(hal, *rig.ps, kStream, kP1, 4, l1_only);
+    p2 = run(hal, *rig.ps, kStream, kP2, 4, l1_only);
+  });
+  sc_core::sc_start();
+  EXPECT_DOUBLE_EQ(per_iteration(h1, h2, kP1, kP2), 9.0);
+  // Prefetcher off: every 8th load misses L1 and L2 and waits 25 + the fill F:
+  //   9 + (25 + F) / 8 per iteration; F from the stall the runs counted.
+  const double lines = kPages * kPage / 32.0;
+  EXPECT_EQ(o2.l1_misses - o1.l1_misses, uint64_t(lines));
+  const double miss = (o2.mem_stall_cycles - o1.mem_stall_cycles) / lines;  // 25 + F
+  EXPECT_GT(miss, 25.0 + 13.0);
+  EXPECT_NEAR(per_iteration(o1, o2, kP1, kP2), 9.0 + miss / 8, 0.01);
+  // Prefetcher on: on each page the loads of lines 0, 1 and 2 miss (a new stream, then the
+  // same stride twice confirms it), then it fetches two lines ahead and one more per line the
+  // loop starts: 3 misses and 125 prefetched lines per page. A prefetched line is asked for
+  // 8 x 9 = 72 cycles (the first) or 144 cycles (the others) after its read was posted,
+  // longer than a fill on the idle DDR: the loop waits only for the 3 misses per page,
+  //   9 + 3 (25 + F) / 1024 per iteration.
+  EXPECT_EQ(p2.l1_misses - p1.l1_misses, 3u * kPages);
+  EXPECT_EQ(p2.l1_prefetches - p1.l1_prefetches, 125u * kPages);
+  EXPECT_EQ(p2.prefetches_dropped, 0u);
+  EXPECT_EQ(p2.ddr_read_bytes - p1.ddr_read_bytes, uint64_t(32 * lines));
+  EXPECT_NEAR(per_iteration(p1, p2, kP1, kP2), 9.0 + 3.0 * miss / 1024, 0.02);
+  std::printf("stream, 4-byte stride: %.3f cycles per iteration without the prefetcher, %.3f with it\n",
+              per_iteration(o1, o2, kP1, kP2), per_iteration(p1, p2, kP1, kP2));
+}
+
+TEST(IssTiming, L2PrefetchOverlapsTheNextLinesFill) {
+  if (!iss_ready()) GTEST_SKIP() << "built without the ISS (libunicorn-dev, libcapstone-dev)";
+  Rig rig;
+  // A 32-byte stride: one line per iteration, 128 per page.
+  constexpr uint32_t kP1 = 10 * kPage / 32, kP2 = 30 * kPage / 32, kLines = kP2 - kP1;
+  A9Iss::Stats o1, o2, q1, q2;
+  IssParams l2_only;
+  l2_only.l1_prefetch = false;
+  rig.ps->cpu.set_firmware([&](Hal& hal) {
+    o1 = run(hal, *rig.ps, kStream, kP1, 32, no_prefetch());
+    o2 = run(hal, *rig.ps, kStream, kP2, 32, no_prefetch());
+    q1 = run(hal, *rig.ps, kStream, kP1, 32, l2_only);
+    q2 = run(hal, *rig.ps, kStream, kP2, 32, l2_only);
+  });
+  sc_core::sc_start();
+  // Off: 9 + 25 + F per line.
+  const double off = per_iteration(o1, o2, kP1, kP2);
+  const double fill = off - 9.0 - 25.0;
+  EXPECT_GT(fill, 13.0);
+  // The PL310's prefetch: the read request for line n (after its 25-cycle lookup) also posts
+  // the read of line n + 1 into L2, which the loop asks for 9 + 25 cycles later: it waits the
+  // rest of the fill, F - 34 (F > 34). Per line 9 + 25 + (F - 34) = F, but on each page the
+  // first line (the prefetch stays in its 4 KB page) waits 9 + 25 + F:
+  //   (127 F + 9 + 25 + F) / 128 per iteration; every line is still read once from the DDR.
+  EXPECT_EQ(q2.l2_prefetches - q1.l2_prefetches, 127u * (kLines / 128));
+  EXPECT_EQ(q2.ddr_read_bytes - q1.ddr_read_bytes, 32ull * kLines);
+  if (fill > 34.0) {
+    EXPECT_NEAR(per_iteration(q1, q2, kP1, kP2), (127 * fill + 34 + fill) / 128, 1.0);
+  }
+  std::printf("stream, 32-byte stride: %.2f cycles per line without the L2 prefetch, %.2f with it (F = %.1f)\n",
+              off, per_iteration(q1, q2, kP1, kP2), fill);
 }
 
 TEST(IssTiming, AlternatingIndirectBranchMispredicts) {
@@ -202,9 +295,10 @@ TEST(IssTiming, FlushRangeWritesTheDirtyLinesBackToTheDdr) {
   constexpr uint32_t kLines = 64;
   A9Iss::Stats none, flush, inv;
   rig.ps->cpu.set_firmware([&](Hal& hal) {
-    none = run(hal, *rig.ps, kFlush, 0 + 1, 0, IssParams(), 0);  // one line (N = 0 would wrap)
-    flush = run(hal, *rig.ps, kFlush, kLines, 0, IssParams(), 0);
-    inv = run(hal, *rig.ps, kFlush, kLines, 0, IssParams(), uint32_t(-0x80));
+    // Without the prefetchers (the PL310's would fetch the line after each store's line).
+    none = run(hal, *rig.ps, kFlush, 0 + 1, 0, no_prefetch(), 0);  // one line (N = 0 would wrap)
+    flush = run(hal, *rig.ps, kFlush, kLines, 0, no_prefetch(), 0);
+    inv = run(hal, *rig.ps, kFlush, kLines, 0, no_prefetch(), uint32_t(-0x80));
   });
   sc_core::sc_start();
   // Each store misses L1 and L2: the line is allocated dirty in L1, its fill read from the DDR

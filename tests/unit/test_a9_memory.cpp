@@ -65,5 +65,60 @@ TEST(A9BranchPredictor, BtacAndReturnStack) {
   EXPECT_FALSE(bp.ret(0x104));  // empty
 }
 
+// The L1 data prefetcher (defaults: two streams, three misses confirm, two lines ahead, 4 KB
+// pages, 32-byte lines).
+TEST(A9Prefetcher, ConfirmsAStreamAfterThreeMissesAndRunsTwoLinesAhead) {
+  A9Prefetcher pf{PrefetcherParams{}};
+  std::vector<uint32_t> out;
+  pf.miss(0x1000, out);  // a new stream
+  pf.miss(0x1020, out);  // stride +1 line, once
+  EXPECT_TRUE(out.empty());
+  pf.miss(0x1040, out);  // the same stride again: confirmed, lines +1 and +2 fetched
+  EXPECT_EQ(out, (std::vector<uint32_t>{0x1060, 0x1080}));
+  out.clear();
+  pf.used(0x1060, out);  // the program uses the first: one more line, two ahead again
+  EXPECT_EQ(out, (std::vector<uint32_t>{0x10A0}));
+  out.clear();
+  pf.used(0x3000, out);  // a line of no stream: nothing
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(A9Prefetcher, DescendingStrideAndTheEndOfThePage) {
+  A9Prefetcher pf{PrefetcherParams{}};
+  std::vector<uint32_t> out;
+  // Descending by two lines from the top of a page.
+  for (uint32_t a : {0x2FC0u, 0x2F80u, 0x2F40u}) pf.miss(a, out);
+  EXPECT_EQ(out, (std::vector<uint32_t>{0x2F00, 0x2EC0}));
+  // Ascending near the end of a page: the line after 0x1FE0 is on the next page, the stream stops.
+  out.clear();
+  A9Prefetcher up{PrefetcherParams{}};
+  for (uint32_t a : {0x1F80u, 0x1FA0u, 0x1FC0u}) up.miss(a, out);
+  EXPECT_EQ(out, (std::vector<uint32_t>{0x1FE0}));
+  out.clear();
+  up.used(0x1FE0, out);  // stopped: nothing more, and the next page trains a new stream
+  EXPECT_TRUE(out.empty());
+  up.miss(0x2000, out);
+  up.miss(0x2020, out);
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(A9Prefetcher, TwoInterleavedStreamsAndAThirdReplacingTheOldest) {
+  A9Prefetcher pf{PrefetcherParams{}};
+  std::vector<uint32_t> out;
+  for (uint32_t k = 0; k < 3; ++k) {
+    pf.miss(0x10000 + 32 * k, out);
+    pf.miss(0x20000 + 32 * k, out);
+  }
+  EXPECT_EQ(out, (std::vector<uint32_t>{0x10060, 0x10080, 0x20060, 0x20080}));
+  // A miss more than 8 lines from both is a new stream; with two streams it replaces the least
+  // recently used (the one at 0x10000), whose next use then fetches nothing.
+  out.clear();
+  pf.miss(0x40000, out);
+  pf.used(0x10060, out);
+  EXPECT_TRUE(out.empty());
+  pf.used(0x20060, out);
+  EXPECT_EQ(out, (std::vector<uint32_t>{0x200A0}));
+}
+
 }  // namespace
 }  // namespace zvp
