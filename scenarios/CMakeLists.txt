@@ -25,4 +25,10 @@ endif()
 # The paper reproduction driver: plain C++, runs the scenario binaries as child processes.
 add_executable(reproduce reproduce.cpp common/reproduce_runs.cpp common/reproduce_report.cpp)
 target_link_libraries(reproduce PRIVATE zvp_sim nlohmann_json::nlohmann_json)
-target_compile_definitions(reproduce PRIVATE ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ZVP_PYTHON3="${ZVP_PYTHON3}")
+target_compile_definitions(reproduce PRIVATE ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ZVP_PYTHON3="${ZVP_PYTHON3}"
+                                             ZVP_ARM_FIRMWARE_DIR="${ZVP_ARM_FIRMWARE_DIR}"
+                                             ZVP_ISS_BUILD=$<BOOL:${ZVP_HAVE_ISS}>)
+# reproduce runs the ARM programs of its ps = iss rows: they are built first.
+if(TARGET zvp_firmware_arm)
+  add_dependencies(reproduce zvp_firmware_arm)
+endif()

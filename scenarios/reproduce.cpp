@@ -12,6 +12,7 @@
 // The tables, the runs and the report: scenarios/common/reproduce_{csv,runs,report}.*.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -154,6 +155,27 @@ int main(int argc, char** argv) {
     }
   std::map<std::string, std::map<std::string, std::string>> how_by_id;
   for (auto& h : how) how_by_id[h["id"]] = h;
+  // Rows with ps = iss run their scenario on the instruction-set simulator when this build
+  // has it and the system's ARM program exists; otherwise on the native cost model (one line
+  // says which rows).
+  std::vector<std::string> iss_fallback;
+  std::string iss_missing;
+  auto run_args = [&](std::map<std::string, std::string>& h) {
+    const std::string ps = h["ps"];
+    if (ps.empty() || ps == "native") return h["args"];
+    if (ps != "iss") throw std::runtime_error("row '" + h["id"] + "': ps '" + ps + "': accepted iss, native or empty");
+    const std::string elf = zvp::reproduce::arm_program(h["binary"]);
+    if (!elf.empty()) return h["args"] + (h["args"].empty() ? "" : " ") + "--set cpu.mode=iss";
+    if (iss_missing.empty()) iss_missing = zvp::reproduce::arm_program_missing(h["binary"]);
+    iss_fallback.push_back(h["id"]);
+    return h["args"];
+  };
+  try {
+    for (auto& h : how_by_id) h.second["run_args"] = run_args(h.second);
+  } catch (const std::exception& e) {
+    std::cerr << "reproduce: scenarios/reproduce.d: " << e.what() << "\n";
+    return 2;
+  }
 
   // One run per distinct (binary, config, args).
   std::vector<Run> runs;
@@ -181,16 +203,36 @@ int main(int argc, char** argv) {
     auto it = how_by_id.find(t["id"]);
     if (it == how_by_id.end()) continue;
     auto& h = it->second;
-    std::string key = h["binary"] + "|" + h["config"] + "|" + h["args"];
+    std::string key = h["binary"] + "|" + h["config"] + "|" + h["run_args"];
     if (run_of.count(key)) continue;
     Run r;
     r.binary = h["binary"];
     r.config = h["config"];
-    r.args = h["args"];
+    r.args = h["run_args"];
     r.json_path = tmp + "/r" + std::to_string(runs.size()) + ".json";
     r.log_path = tmp + "/r" + std::to_string(runs.size()) + ".log";
     run_of[key] = runs.size();
     runs.push_back(r);
+  }
+  // The instruction-set-simulator runs take longest: they start first, so that the others
+  // fill the remaining jobs beside them (the order changes no result).
+  {
+    std::vector<size_t> order(runs.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_partition(order.begin(), order.end(),
+                          [&](size_t i) { return zvp::reproduce::ps_model(runs[i], sets) == "iss"; });
+    std::vector<Run> sorted;
+    std::vector<size_t> at(runs.size());
+    for (size_t k = 0; k < order.size(); ++k) {
+      at[order[k]] = k;
+      sorted.push_back(runs[order[k]]);
+    }
+    for (auto& ro : run_of) ro.second = at[ro.second];
+    for (size_t k = 0; k < sorted.size(); ++k) {
+      sorted[k].json_path = tmp + "/r" + std::to_string(k) + ".json";
+      sorted[k].log_path = tmp + "/r" + std::to_string(k) + ".log";
+    }
+    runs = std::move(sorted);
   }
   const std::set<std::string> unused_by = zvp::reproduce::run_all(runs, run_of, {bindir, src, outdir, sets, jobs, quiet});
 
@@ -215,13 +257,14 @@ int main(int argc, char** argv) {
       row["basis"] = "not modelled";
     } else {
       auto& h = it->second;
-      const size_t ri = run_of[h["binary"] + "|" + h["config"] + "|" + h["args"]];
+      const size_t ri = run_of[h["binary"] + "|" + h["config"] + "|" + h["run_args"]];
       Run& r = runs[ri];
       if (!rows_of_run.count(ri)) run_order.push_back(ri);
       rows_of_run[ri].push_back(t["id"]);
       row["bottleneck"] = zvp::reproduce::bottleneck_of(r.report);
       row["basis"] = h["basis"];
       row["config"] = h["config"];
+      row["ps"] = zvp::reproduce::ps_model(r, sets);
       if (r.status != 0) {
         ++failed;
         std::ifstream log(r.log_path);
@@ -267,10 +310,18 @@ int main(int argc, char** argv) {
     run_list.push_back({{"binary", r.binary},
                         {"config", r.config},
                         {"args", r.args},
+                        {"ps", zvp::reproduce::ps_model(r, sets)},
                         {"rows", rows_of_run[ri]},
                         {"bottleneck", r.status == 0 ? zvp::reproduce::bottleneck_of(r.report) : nlohmann::json()}});
   }
-  std::string md = zvp::reproduce::print_table(rows, sets, unused_by);
+  std::string fallback;
+  if (!iss_fallback.empty()) {
+    std::string ids;
+    for (const auto& id : iss_fallback)
+      if (only.empty() || only.count(id)) ids += (ids.empty() ? "" : ", ") + id;
+    if (!ids.empty()) fallback = "rows " + ids + " run on the native cost model: " + iss_missing;
+  }
+  std::string md = zvp::reproduce::print_table(rows, sets, unused_by, fallback);
   md += zvp::reproduce::print_bottlenecks(run_list);
   std::fflush(stdout);  // before the golden check's and the plots' lines on stderr
   if (!golden_out.empty() && !zvp::reproduce::write_golden(rows, golden_out)) return 1;

@@ -22,7 +22,7 @@
 //   waits for the line fill, a real burst on the DDR port (Hal::l2_fill) at the CPU's time, so
 //   it competes with the PL masters. A store miss allocates and fetches its line in the
 //   background, dirty victims are written back in the background (Hal::l2_post, up to
-//   `line_buffers` in flight). The PL310 maintenance by PA (clean, invalidate, clean and
+//   `linefills` reads and `line_buffers` write-backs in flight). The PL310 maintenance by PA (clean, invalidate, clean and
 //   invalidate at 0xF8F027B0/770/7F0, which the BSP's Xil_DCacheFlushRange/InvalidateRange
 //   issue for each line beside the CP15 L1 operation) applies to both levels; cache sync
 //   (0xF8F02730) waits until every write-back is done.

@@ -31,7 +31,7 @@ nlohmann::json golden_of(const nlohmann::json& r) {
 }  // namespace
 
 std::string print_table(const nlohmann::json& rows, const std::vector<std::string>& sets,
-                        const std::set<std::string>& unused_by) {
+                        const std::set<std::string>& unused_by, const std::string& fallback) {
   auto cell = [](const nlohmann::json& v) -> std::string {
     if (v.is_null()) return "-";
     if (v.is_number()) return fmt(v.get<double>());
@@ -47,10 +47,14 @@ std::string print_table(const nlohmann::json& rows, const std::vector<std::strin
     std::printf("settings for every run:%s%s\n", all.c_str(), skip.c_str());
     md << "Settings for every run:" << all << skip << "\n\n";
   }
-  md << "| id | system | metric | paper | simulated | error % | basis | verdict | note |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
-  std::printf("%-4s %-12s %-28s %-22s %-22s %9s  %-11s %s\n", "id", "system", "metric", "paper",
-              "simulated", "error %", "basis", "verdict");
+  if (!fallback.empty()) {
+    std::printf("reproduce: %s\n", fallback.c_str());
+    md << "Reproduce: " << fallback << "\n\n";
+  }
+  md << "| id | system | metric | paper | simulated | error % | basis | ps | verdict | note |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  std::printf("%-4s %-12s %-28s %-22s %-22s %9s  %-11s %-6s %s\n", "id", "system", "metric", "paper",
+              "simulated", "error %", "basis", "ps", "verdict");
   for (auto& r : rows) {
     std::string sim = cell(r["simulated"]);
     if (r["simulated"].is_null() && r.contains("detail")) sim = r["detail"].get<std::string>();
@@ -58,13 +62,14 @@ std::string print_table(const nlohmann::json& rows, const std::vector<std::strin
     std::string sim_tab = sim.size() > 60 ? sim.substr(0, 57) + "..." : sim;
     std::string err = r["error_pct"].is_null() ? "-" : fmt(r["error_pct"].get<double>());
     std::string paper = cell(r["paper"]) + " " + r["unit"].get<std::string>();
-    std::printf("%-4s %-12s %-28s %-22s %-22s %9s  %-11s %s\n", r["id"].get<std::string>().c_str(),
+    const std::string ps = r.contains("ps") ? r["ps"].get<std::string>() : "-";
+    std::printf("%-4s %-12s %-28s %-22s %-22s %9s  %-11s %-6s %s\n", r["id"].get<std::string>().c_str(),
                 r["system"].get<std::string>().c_str(), r["metric"].get<std::string>().c_str(),
-                paper.c_str(), sim_tab.c_str(), err.c_str(), r["basis"].get<std::string>().c_str(),
+                paper.c_str(), sim_tab.c_str(), err.c_str(), r["basis"].get<std::string>().c_str(), ps.c_str(),
                 r["verdict"].get<std::string>().c_str());
     md << "| " << r["id"].get<std::string>() << " | " << r["system"].get<std::string>() << " | "
        << r["metric"].get<std::string>() << " | " << paper << " | " << sim << " | " << err
-       << " | " << r["basis"].get<std::string>() << " | " << r["verdict"].get<std::string>()
+       << " | " << r["basis"].get<std::string>() << " | " << ps << " | " << r["verdict"].get<std::string>()
        << " | " << r["note"].get<std::string>() << " |\n";
   }
   return md.str();

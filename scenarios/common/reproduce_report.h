@@ -11,10 +11,12 @@
 namespace zvp {
 namespace reproduce {
 
-// Prints the table of `rows` (with the global --set and the binaries that did not read them)
-// and returns it as Markdown.
+// Prints the table of `rows` (with the global --set and the binaries that did not read them,
+// and `fallback`: which instruction-set-simulator rows ran native, and why) and returns it as
+// Markdown. Its ps column says whether a row's PS software was the ARM program on the
+// instruction-set simulator (iss) or the native firmware charged by the cost model (native).
 std::string print_table(const nlohmann::json& rows, const std::vector<std::string>& sets,
-                        const std::set<std::string>& unused_by);
+                        const std::set<std::string>& unused_by, const std::string& fallback = "");
 
 // The bottleneck of a run's report (kind, resource, busy_share, summary), or null.
 nlohmann::json bottleneck_of(const nlohmann::json& report);

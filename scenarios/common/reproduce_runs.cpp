@@ -23,6 +23,31 @@ std::string self_dir() {
   return p.substr(0, p.rfind('/'));
 }
 
+std::string arm_program(const std::string& binary) {
+  const std::string dir = ZVP_ARM_FIRMWARE_DIR;
+  if (!ZVP_ISS_BUILD || dir.empty()) return "";
+  const std::string elf = dir + "/" + binary + ".elf";
+  return access(elf.c_str(), R_OK) == 0 ? elf : "";
+}
+
+std::string arm_program_missing(const std::string& binary) {
+  const std::string dir = ZVP_ARM_FIRMWARE_DIR;
+  if (!ZVP_ISS_BUILD) return "this build has no instruction-set simulator (libunicorn-dev, libcapstone-dev)";
+  if (dir.empty()) return "this build has no ARM firmware (gcc-arm-none-eabi, libnewlib-arm-none-eabi)";
+  return "no ARM program " + dir + "/" + binary + ".elf";
+}
+
+std::string ps_model(const Run& r, const std::vector<std::string>& sets) {
+  std::string mode = "native";
+  std::vector<std::string> words;
+  std::stringstream ss(r.args);
+  for (std::string w; ss >> w;) words.push_back(w);
+  if (r.sets) words.insert(words.end(), sets.begin(), sets.end());
+  for (const auto& w : words)
+    if (w.rfind("cpu.mode=", 0) == 0) mode = w.substr(9);
+  return mode == "iss" ? "iss" : "native";
+}
+
 std::set<std::string> run_all(std::vector<Run>& runs, std::map<std::string, size_t>& run_of, const RunSetup& setup) {
   const std::string &bindir = setup.bindir, &src = setup.src, &outdir = setup.outdir;
   const std::vector<std::string>& sets = setup.sets;

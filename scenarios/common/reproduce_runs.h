@@ -40,5 +40,15 @@ std::set<std::string> run_all(std::vector<Run>& runs, std::map<std::string, size
 // The folder of the running executable.
 std::string self_dir();
 
+// The ARM program of a scenario binary for cpu.mode = iss (<binary>.elf of the ARM firmware
+// build), empty when this build has no instruction-set simulator or no such program; then
+// arm_program_missing says why.
+std::string arm_program(const std::string& binary);
+std::string arm_program_missing(const std::string& binary);
+
+// "iss" when the run's PS software was the ARM program on the instruction-set simulator (the
+// last cpu.mode among its arguments and, if it took them, the global settings), else "native".
+std::string ps_model(const Run& r, const std::vector<std::string>& sets);
+
 }  // namespace reproduce
 }  // namespace zvp

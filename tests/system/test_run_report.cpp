@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -471,6 +472,40 @@ TEST(RunReport, ReproduceNamesEachRunsBottleneckAndPlotsPaperVsSimulated) {
   if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib is not installed";
   EXPECT_TRUE(is_png(dir + "/reproduce_iim.png")) << r.out;
   EXPECT_FALSE(exists(dir + "/reproduce_stereo.png")) << "only the systems of the rows run";
+}
+
+// A software row (I3, ps = iss) comes from the ARM program on the instruction-set simulator and
+// says so; the hardware row of the same config (I7) stays on its native run: two runs. Without
+// the ARM build both run native and one line says which rows fell back.
+TEST(RunReport, ReproduceTakesSoftwareRowsFromTheIssAndSaysSo) {
+  const std::string json = sc.tmp("reproduce_ps.json"), md = sc.tmp("reproduce_ps.md");
+  const Result r = sc.run("reproduce", "--only I3,I7 --quiet --jobs 2 --out " + sc.tmp("reproduce_ps") + " --json " +
+                                           json + " --md " + md);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(json);
+  nlohmann::json j;
+  in >> j;
+  std::map<std::string, std::string> ps;
+  for (const auto& row : j["rows"]) ps[row["id"]] = row["ps"];
+  EXPECT_EQ(ps["I7"], "native") << j.dump(1);
+  std::ifstream mdf(md);
+  const std::string mds((std::istreambuf_iterator<char>(mdf)), std::istreambuf_iterator<char>());
+  EXPECT_NE(mds.find("| basis | ps | verdict |"), std::string::npos) << mds;
+  const size_t fallback = r.out.find("rows I3 run on the native cost model: ");
+  if (fallback != std::string::npos) {
+    EXPECT_EQ(ps["I3"], "native") << j.dump(1);
+    EXPECT_EQ(j["runs"].size(), 1u) << j.dump(1);
+    GTEST_SKIP() << "no ARM firmware or ISS in this build: " << r.out.substr(fallback, 120);
+  }
+  EXPECT_EQ(ps["I3"], "iss") << j.dump(1);
+  ASSERT_EQ(j["runs"].size(), 2u) << j.dump(1);
+  for (const auto& run : j["runs"]) {
+    const bool iss = run["args"].get<std::string>().find("--set cpu.mode=iss") != std::string::npos;
+    EXPECT_EQ(run["ps"], iss ? "iss" : "native") << run.dump(1);
+    EXPECT_EQ(run["rows"], iss ? nlohmann::json({"I3"}) : nlohmann::json({"I7"})) << run.dump(1);
+  }
+  EXPECT_NE(mds.find("| I3 | iim | t_ms | 0.95 ms |"), std::string::npos) << mds;
+  EXPECT_NE(mds.find(" | predicted | iss | "), std::string::npos) << mds;
 }
 
 TEST(RunReport, APlotFolderThatIsAFileIsBadInput) {
