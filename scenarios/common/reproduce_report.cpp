@@ -25,6 +25,7 @@ nlohmann::json golden_of(const nlohmann::json& r) {
   nlohmann::json g;
   g["simulated"] = r["simulated"];
   g["detail"] = r.contains("detail") ? r["detail"] : nlohmann::json();
+  if (r.contains("ps")) g["ps"] = r["ps"];
   return g;
 }
 
@@ -151,6 +152,14 @@ int check_golden(const nlohmann::json& rows, const std::string& golden_in, bool 
       continue;
     }
     const nlohmann::json now = golden_of(r), was = g[id];
+    if (was.contains("ps") && now.value("ps", std::string("native")) != was["ps"].get<std::string>()) {
+      // A row recorded from the ISS that ran on the native cost model (a build without the ARM
+      // programs) has other numbers by design: said, not counted as a difference.
+      std::fprintf(stderr, "golden: %s: not compared (ran on the %s PS model, the golden value is from %s)\n",
+                   id.c_str(), now.value("ps", std::string("native")).c_str(),
+                   was["ps"].get<std::string>().c_str());
+      continue;
+    }
     if (now != was) {
       std::fprintf(stderr, "golden: %s: %s, golden %s\n", id.c_str(), now.dump().c_str(),
                    was.dump().c_str());
