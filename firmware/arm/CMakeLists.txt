@@ -35,10 +35,11 @@ function(zvp_arm_app name)
   target_link_libraries(${name} PRIVATE -Wl,--start-group c m gcc -Wl,--end-group)
 endfunction()
 
-# zvp_arm_system(name sources...): a system's firmware, the application source of native mode
-# (firmware/apps/<system>/*_app.h) on the Hal of firmware/hal/hal_arm.h, with the C++ library
-# (Debian's libstdc++-arm-none-eabi-newlib) and exceptions, and a 64 MiB heap (the frames the
-# application holds). Left out when that library is not installed.
+# zvp_arm_system(name [HEAP bytes] sources...): a system's firmware, the application source of
+# native mode (firmware/apps/<system>/*_app.h) on the Hal of firmware/hal/hal_arm.h, with the C++
+# library (Debian's libstdc++-arm-none-eabi-newlib) and exceptions, and a heap of 64 MiB (the
+# frames the application holds) unless HEAP gives another size (a program whose system keeps
+# its buffers in the DDR below 0x0410_0000). Left out when that library is not installed.
 execute_process(COMMAND ${CMAKE_CXX_COMPILER} -mcpu=cortex-a9 -mfpu=neon -mfloat-abi=hard -print-file-name=libstdc++.a
                 OUTPUT_VARIABLE ZVP_ARM_LIBSTDCXX OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(IS_ABSOLUTE "${ZVP_ARM_LIBSTDCXX}" AND EXISTS "${ZVP_ARM_LIBSTDCXX}")
@@ -60,12 +61,16 @@ function(zvp_arm_system name)
   if(NOT ZVP_ARM_CXX_LIBRARY)
     return()
   endif()
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(ARG "" "HEAP" "" ${ARGN})
+  if(NOT ARG_HEAP)
+    set(ARG_HEAP 0x4000000)
+  endif()
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   set_target_properties(${name} PROPERTIES SUFFIX ".elf" CXX_STANDARD 17 LINKER_LANGUAGE CXX)
   target_include_directories(${name} PRIVATE ${ZVP_SRC})
   target_compile_options(${name} PRIVATE -fexceptions)
   target_link_libraries(${name} PRIVATE -Wl,--whole-archive zvp_bsp -Wl,--no-whole-archive zvp_hal_arm)
-  target_link_options(${name} PRIVATE -nostartfiles -T${BSP}/src/lscript.ld -Wl,--defsym=_HEAP_SIZE=0x4000000
+  target_link_options(${name} PRIVATE -nostartfiles -T${BSP}/src/lscript.ld -Wl,--defsym=_HEAP_SIZE=${ARG_HEAP}
                       -Wl,-Map=${name}.map)
   target_link_libraries(${name} PRIVATE -Wl,--start-group stdc++ supc++ c m gcc -Wl,--end-group)
 endfunction()
@@ -80,6 +85,10 @@ zvp_arm_system(cca2d ${ZVP_SRC}/firmware/apps/cca/cca2d_arm.cpp)
 zvp_arm_system(stereo ${ZVP_SRC}/firmware/apps/stereo/stereo_arm.cpp ${ZVP_SRC}/firmware/apps/stereo/stereo_app.cpp
                ${ZVP_SRC}/firmware/kernels/stereo_rectify.cpp ${ZVP_SRC}/firmware/kernels/stereo_refine.cpp
                ${ZVP_SRC}/ip/stereo/stereo_algo.cpp)
+# The CNN system's feature maps start at 0x0100_0000: an 8 MiB heap keeps the program below.
+zvp_arm_system(cnn_vgg16 HEAP 0x800000 ${ZVP_SRC}/firmware/apps/cnn_vgg16/cnn_vgg16_arm.cpp
+               ${ZVP_SRC}/firmware/kernels/fc_layers.cpp ${ZVP_SRC}/ip/cnn_simd/cnn_layout.cpp
+               ${ZVP_SRC}/ip/cnn_simd/cnn_ref.cpp)
 # The calibration's matrices: Eigen, header-only (the host's libeigen3-dev), scalar code (its
 # NEON packets do not compile against newlib's int32_t; the matrices are 3x3).
 find_path(ZVP_EIGEN3_DIR Eigen/Dense PATHS /usr/include/eigen3 NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)

@@ -142,6 +142,8 @@ void Hal::gic_enable(unsigned id, bool on) {
   else XScuGic_Disable(&bsp_gic(), id);
 }
 
+void Hal::irq_init() { bsp_gic(); }
+
 void Hal::wfi() { Xil_WaitForInterrupt(); }
 
 void Hal::phase_begin(const std::string& name) {

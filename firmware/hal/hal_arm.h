@@ -49,6 +49,8 @@ class Hal {
   double counts_per_second() const;
   bool gic_connect(unsigned id, void (*handler)(void*), void* ref);
   void gic_enable(unsigned id, bool on);
+  // The BSP's GIC initialisation and exception set-up (otherwise done by the first wait_irq).
+  void irq_init();
   void wfi();
   void phase_begin(const std::string& name);
   void phase_end();

@@ -42,7 +42,7 @@ void fc_layer_plain(const FcLayerShape& s, const int8_t* weights, const int8_t* 
 // accumulators, lane-by-lane reduction.
 void fc_layer_neon(const FcLayerShape& s, const int8_t* weights, const int8_t* in, int32_t* acc,
                    int8_t* out, InstrMix& mix);
-// Variant with one vpadal.s16 per packet instead of two vaddw.s16, vpadd reduction.
+// Variant with one vpadal.s16 per packet instead of two vaddw.s16, vpadd reduction (host only).
 void fc_layer_neon_pairwise(const FcLayerShape& s, const int8_t* weights, const int8_t* in,
                             int32_t* acc, int8_t* out, InstrMix& mix);
 
@@ -54,6 +54,8 @@ void fc_layer_neon_pairwise(const FcLayerShape& s, const int8_t* weights, const 
 // weights must be quantised to [-127, 127] (symmetric int8, as int8 GEMM libraries require);
 // a weight of -128 throws std::invalid_argument. Bit-exact with fc_layer_plain otherwise.
 constexpr unsigned kFcGemvRows = 4;
+// std::invalid_argument naming the first weight of -128 (the check fc_layer_neon_gemv makes).
+void fc_gemv_check_weights(const FcLayerShape& s, const int8_t* weights);
 void fc_layer_neon_gemv(const FcLayerShape& s, const int8_t* weights, const int8_t* in,
                         int32_t* acc, int8_t* out, InstrMix& mix);
 

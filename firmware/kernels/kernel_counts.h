@@ -9,13 +9,13 @@ namespace zvp {
 namespace kernel_counts {
 
 struct Counts {
-  uint64_t alu = 0, mul = 0, load = 0, store = 0, branch = 0, neon = 0;
+  uint64_t alu = 0, mul = 0, load = 0, store = 0, branch = 0, neon = 0, vfp = 0, vfp_div = 0;
 };
 struct NoCounts {
   struct Nothing {
     constexpr Nothing& operator+=(uint64_t) { return *this; }
   };
-  Nothing alu, mul, load, store, branch, neon;
+  Nothing alu, mul, load, store, branch, neon, vfp, vfp_div;
 };
 
 }  // namespace kernel_counts

@@ -95,6 +95,14 @@ inline int32x2_t vpadd_s32(int32x2_t a, int32x2_t b) {
 inline int32_t vgetq_lane_s32(int32x4_t a, int lane) { return a.v[lane]; }
 inline int32_t vget_lane_s32(int32x2_t a, int lane) { return a.v[lane]; }
 
+inline float32x4_t vld1q_f32(const float* p) {
+  float32x4_t r;
+  std::memcpy(r.v, p, sizeof r.v);
+  return r;
+}
+inline void vst1q_f32(float* p, float32x4_t a) { std::memcpy(p, a.v, sizeof a.v); }
+inline float vgetq_lane_f32(float32x4_t a, int lane) { return a.v[lane]; }
+
 inline float32x4_t vaddq_f32(float32x4_t a, float32x4_t b) {
   for (int i = 0; i < 4; ++i) a.v[i] += b.v[i];
   return a;

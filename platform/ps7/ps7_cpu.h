@@ -84,6 +84,10 @@ class Hal {
   // interrupt context when an enabled line is high, after the entry latency.
   bool gic_connect(unsigned id, void (*handler)(void*), void* ref);
   void gic_enable(unsigned id, bool on);
+  // The interrupt system's set-up (the GIC driver's initialisation, the exception vectors) that
+  // the first wait_irq would otherwise do: firmware calls it before its measured part. Here the
+  // GIC model is ready from the start: nothing to do.
+  void irq_init() {}
   // WFI: returns after the next interrupt handler has run.
   void wfi();
   // Names the firmware's phase from now on (rectification, CONV layer ...) until the next

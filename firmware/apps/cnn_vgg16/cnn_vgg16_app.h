@@ -33,7 +33,6 @@
 #include "ip/cnn_simd/cnn_simd_regs.h"
 #include "platform/design/xparameters.h"
 #include "platform/ps7/ps7_cpu.h"
-#include "platform/sim/output_file.h"
 
 namespace zvp {
 namespace fw {
@@ -161,6 +160,7 @@ class LayerScheduler {
   LayerScheduler(Hal& hal, const SystemMap& map) : hal_(hal), map_(map), cnn_(map.cnn_base) {}
 
   void init() {
+    hal_.irq_init();
     for (unsigned p = 0; p < map_.dmas; ++p) {
       AxiDmaDevCfg c;
       c.base = map_.dma_base[p];
@@ -242,22 +242,46 @@ class LayerScheduler {
   AxiDmaDriver kdma_;
 };
 
-// What the application runs: the CONV layers on the accelerator (weights w, input maps fm in
-// the first buffer), then the FC layers + softmax on the PS with the NEON kernel `fc_kernel`,
-// the other NEON kernel and (fc_plain) the plain code.
+// The weights and the input maps in DDR before the measured part (a debugger's download, free
+// in both modes): the first layer's maps fm into buf, each layer's kernels from kern_base on,
+// each layer's 4 KB aligned. The kernels' addresses and sizes go to kern_addr / kern_bytes.
+inline void download(Hal& hal, const std::vector<ConvLayer>& layers, const std::vector<std::vector<int8_t>>& w,
+                     const std::vector<uint8_t>& fm, const FmapBuffer& buf, uint64_t kern_base, unsigned t_m,
+                     unsigned t_n, std::vector<uint64_t>& kern_addr, std::vector<uint64_t>& kern_bytes) {
+  const ConvLayer& l0 = layers.front();
+  store_fmaps(hal, buf, fm, l0.m, l0.h, l0.w);
+  uint64_t ka = kern_base;
+  for (unsigned i = 0; i < layers.size(); ++i) {
+    kern_addr.push_back(ka);
+    kern_bytes.push_back(store_kernels(hal, ka, layers[i], w[i], t_m, t_n));
+    ka += (kern_bytes.back() + 4095) & ~4095ull;
+  }
+}
+
+// The FC weights of the network: layer i seeded by seed (outputs x inputs, row-major).
+inline std::vector<std::vector<int8_t>> fc_weights(const std::vector<FcLayerShape>& fc, uint64_t seed) {
+  std::vector<std::vector<int8_t>> fw(fc.size());
+  for (size_t i = 0; i < fc.size(); ++i) {
+    fw[i].resize(size_t{fc[i].inputs} * fc[i].outputs);
+    SeededGen g(seed * 104729 + 1000 + i);
+    g.weights(fw[i].data(), fw[i].size());
+  }
+  return fw;
+}
+
+// What the application runs on the downloaded data: the CONV layers on the accelerator (input
+// maps in buf[0], layer i's kernels at kern_addr[i]), then the FC layers + softmax on the PS with
+// the NEON kernel `fc_kernel`, the other NEON kernel and (fc_plain) the plain code, the FC weights
+// of layer i at fc_w[i].
 struct AppParams {
   Instances inst;
   unsigned t_m = 8, t_n = 2;
   std::vector<ConvLayer> layers;
-  std::vector<std::vector<int8_t>> w;
-  std::vector<uint8_t> fm;
   FmapBuffer buf[2];
-  uint64_t kern_base = 0;
-  bool verify = true;           // compare every layer's DDR output with cnn_ref
+  std::vector<uint64_t> kern_addr, kern_bytes;
   bool ps_pool = false;         // 2x2 max pooling of the last ofmaps on the PS
-  std::string output_file;      // the last accelerator ofmaps, raw uint8 [N][H][W]
   std::vector<FcLayerShape> fc;
-  uint64_t seed = 1;            // of the FC weights
+  std::vector<const int8_t*> fc_w;
   FcKernel fc_kernel = FcKernel::kFigure511;
   bool fc_plain = true;
   unsigned softmax_nf = 4;
@@ -271,64 +295,42 @@ struct LayerResult {
 
 struct AppResult {
   std::vector<LayerResult> layers;
-  uint64_t verify_errors = 0, fc_mismatch = 0;
+  std::vector<uint8_t> last_ofmaps;  // the accelerator's last ofmaps [N][H][W] (before PS pooling)
+  std::vector<int8_t> fc_out;        // the last FC layer's outputs, NEON kernel `fc_kernel`
+  std::vector<float> prob;           // its softmax
+  uint64_t fc_mismatch = 0;
   double t_fc_neon_s = 0, t_fc_other_s = 0, t_fc_plain_s = 0;
 };
 
-// ddr_bytes: the DDR controller's byte count (instrumentation of the measurement, not firmware).
-inline void cnn_vgg16_app(Hal& hal, const XParams& xp, const AppParams& a, AppResult& res,
-                          const std::function<void(const std::string&)>& progress,
-                          const std::function<uint64_t()>& ddr_bytes) {
-  // Inputs and weights are downloaded before the measured part.
-  const ConvLayer& l0 = a.layers.front();
-  store_fmaps(hal, a.buf[0], a.fm, l0.m, l0.h, l0.w);
-  std::vector<uint64_t> kaddr, kbytes;
-  uint64_t ka = a.kern_base;
-  for (unsigned i = 0; i < a.layers.size(); ++i) {
-    kaddr.push_back(ka);
-    kbytes.push_back(store_kernels(hal, ka, a.layers[i], a.w[i], a.t_m, a.t_n));
-    ka += (kbytes.back() + 4095) & ~4095ull;
-  }
+// What the application tells its caller outside the measured code (free in both modes):
+// progress lines, and each layer's start (done = false, before it is programmed) and end
+// (done = true, its ofmaps in DDR), where the caller counts the DDR bytes and checks the maps.
+struct AppHooks {
+  std::function<void(const std::string&)> progress;
+  std::function<void(unsigned layer, bool done)> layer;
+};
 
+inline void cnn_vgg16_app(Hal& hal, const XParams& xp, const AppParams& a, AppResult& res, const AppHooks& hooks) {
   LayerScheduler sched(hal, system_map(xp, a.inst, a.t_m, a.t_n));
   sched.init();
-  std::vector<uint8_t> cur = a.fm;
   for (unsigned i = 0; i < a.layers.size(); ++i) {
     const ConvLayer& l = a.layers[i];
-    progress("layer " + l.name + " (" + std::to_string(i + 1) + "/" + std::to_string(a.layers.size()) + ")");
-    const uint64_t b0 = ddr_bytes();
+    hooks.progress("layer " + l.name + " (" + std::to_string(i + 1) + "/" + std::to_string(a.layers.size()) + ")");
+    hooks.layer(i, false);
     LayerResult r;
     r.l = l;
     hal.phase_begin("CONV " + l.name);
-    r.run = sched.run_layer(l, a.buf[i & 1], a.buf[(i + 1) & 1], kaddr[i], kbytes[i]);
+    r.run = sched.run_layer(l, a.buf[i & 1], a.buf[(i + 1) & 1], a.kern_addr[i], a.kern_bytes[i]);
     hal.phase_end();
-    r.ddr_bytes = ddr_bytes() - b0;
+    hooks.layer(i, true);
     res.layers.push_back(r);
-    if (a.verify || i + 1 == a.layers.size()) {
-      std::vector<uint8_t> got = fetch_fmaps(hal, a.buf[(i + 1) & 1], l.n, l.ho(), l.wo());
-      if (a.verify) {
-        const std::vector<uint8_t> ref = cnn_ref::conv_layer(cur, a.w[i], l.m, l.n, l.h, l.w, l.k, l.shift,
-                                                             l.pool ? cnn_ref::Pool::kMax : cnn_ref::Pool::kNone);
-        for (size_t k = 0; k < ref.size(); ++k) res.verify_errors += ref[k] != got[k];
-      }
-      cur = std::move(got);
-    }
-  }
-  if (!a.output_file.empty()) {  // the accelerator's last ofmaps (before PS pooling)
-    const std::string why =
-        write_file_atomic(a.output_file, std::string(reinterpret_cast<const char*>(cur.data()), cur.size()));
-    if (!why.empty()) throw std::runtime_error("net.output_file '" + a.output_file + "': cannot be written: " + why);
-  }
-  if (a.fc.empty()) return;
-  // FC layers + softmax on the PS (section 5.2.4): the flattened last ofmaps, read as int8 by
-  // vmull_s8 as in Figure 5.11.
-  std::vector<std::vector<int8_t>> fw(a.fc.size());
-  for (size_t i = 0; i < a.fc.size(); ++i) {
-    fw[i].resize(size_t{a.fc[i].inputs} * a.fc[i].outputs);
-    SeededGen g(a.seed * 104729 + 1000 + i);
-    g.weights(fw[i].data(), fw[i].size());
   }
   const ConvLayer& ll = a.layers.back();
+  res.last_ofmaps = fetch_fmaps(hal, a.buf[a.layers.size() & 1], ll.n, ll.ho(), ll.wo());
+  if (a.fc.empty()) return;
+  const std::vector<uint8_t>& cur = res.last_ofmaps;
+  // FC layers + softmax on the PS (section 5.2.4): the flattened last ofmaps, read as int8 by
+  // vmull_s8 as in Figure 5.11.
   // neon: which NEON kernel, or the plain code.
   auto run_fc = [&](bool neon, FcKernel kern, std::vector<int8_t>& last, std::vector<float>& prob) {
     const double t0 = hal.now_s();
@@ -349,8 +351,8 @@ inline void cnn_vgg16_app(Hal& hal, const XParams& xp, const AppParams& a, AppRe
       std::vector<int32_t> acc(a.fc[i].outputs);
       std::vector<int8_t> y(a.fc[i].outputs);
       InstrMix mix;
-      if (neon) fc_layer_run(kern, a.fc[i], fw[i].data(), x.data(), acc.data(), y.data(), mix);
-      else fc_layer_plain(a.fc[i], fw[i].data(), x.data(), acc.data(), y.data(), mix);
+      if (neon) fc_layer_run(kern, a.fc[i], a.fc_w[i], x.data(), acc.data(), y.data(), mix);
+      else fc_layer_plain(a.fc[i], a.fc_w[i], x.data(), acc.data(), y.data(), mix);
       hal.compute(mix);
       x = std::move(y);
     }
@@ -367,18 +369,18 @@ inline void cnn_vgg16_app(Hal& hal, const XParams& xp, const AppParams& a, AppRe
     for (size_t k = 0; k < ya.size(); ++k) res.fc_mismatch += ya[k] != yb[k];
     for (size_t k = 0; k < pa.size(); ++k) res.fc_mismatch += std::fabs(pa[k] - pb[k]) > 1e-6f * std::max(1.0f, pb[k]);
   };
-  std::vector<int8_t> yn, yo, yp;
-  std::vector<float> pn, po, pp;
+  std::vector<int8_t> yo, yp;
+  std::vector<float> po, pp;
   const FcKernel other = a.fc_kernel == FcKernel::kGemv ? FcKernel::kFigure511 : FcKernel::kGemv;
   hal.phase_begin("FC + softmax (NEON)");
-  res.t_fc_neon_s = run_fc(true, a.fc_kernel, yn, pn);
+  res.t_fc_neon_s = run_fc(true, a.fc_kernel, res.fc_out, res.prob);
   hal.phase_begin("FC + softmax (other NEON kernel)");
   res.t_fc_other_s = run_fc(true, other, yo, po);
   hal.phase_end();
-  compare(yo, po, yn, pn);
+  compare(yo, po, res.fc_out, res.prob);
   if (a.fc_plain) {
     res.t_fc_plain_s = run_fc(false, a.fc_kernel, yp, pp);
-    compare(yn, pn, yp, pp);
+    compare(res.fc_out, res.prob, yp, pp);
   }
 }
 

@@ -1,0 +1,67 @@
+// The CNN system with its firmware as a Cortex-A9 program (cpu.mode = iss: cnn_vgg16_app
+// compiled for the A9, firmware/apps/cnn_vgg16/cnn_vgg16_arm.cpp) against the same scenario
+// with the native firmware, on a reduced network (two CONV layers, two FC layers):
+// - the results are bit-identical: every layer's ofmaps equal cnn_ref (net.verify), the last
+//   ofmaps' and the FC outputs' checksums and the class are the same, and each mode's NEON FC
+//   code equals its plain code;
+// - the accelerator's cycles are the PL's and the DDR's: within 0.5 % of native mode (the CPU's
+//   time between the register accesses and around the interrupts differs: the executed
+//   program against the cost model);
+// - the FC layers' times are the executed code's (not compared: the cost model's are not).
+#include <sys/stat.h>
+
+#include "scenario_run.h"
+
+namespace zvp::test {
+namespace {
+
+const ScenarioRunner kRun("iss_cnn_", "cnn_vgg16");
+const std::string kVggArgs = "--config " + kConfigDir +
+                             "cnn_vgg16_z7020_tm8_tn2.ini --set net.network=custom "
+                             "--set net.layers=224x224x16-4p,112x112x4-2p --set net.fc=6272-16,16-8 --set net.verify=true";
+
+bool iss_ready(const std::string& bin) {
+  struct stat st;
+  if (stat((std::string(ZVP_BUILD_DIR) + "/firmware/arm/" + bin + ".elf").c_str(), &st) != 0 || !kRun.built(bin))
+    return false;
+  const Result r = kRun.run(bin, "--set cpu.mode=iss --set cpu.elf=/nonexistent.elf --quiet");
+  return r.out.find("no instruction-set simulator") == std::string::npos;
+}
+
+TEST(IssCnn, Vgg16FeatureMapsAndFcOutputsEqualNativeModeAndTheCyclesMatch) {
+  if (!iss_ready("cnn_vgg16")) GTEST_SKIP() << "no ARM firmware or ISS in this build (gcc-arm-none-eabi, libunicorn-dev)";
+  const nlohmann::json nat = kRun.run_json("cnn_vgg16", kVggArgs, "vgg_native");
+  const nlohmann::json iss = kRun.run_json("cnn_vgg16", kVggArgs + " --set cpu.mode=iss", "vgg_iss");
+  ASSERT_FALSE(nat.is_null());
+  ASSERT_FALSE(iss.is_null());
+  for (const char* k : {"verify_errors", "fc_mismatch"}) {
+    EXPECT_EQ(metric(nat, k), 0) << k;
+    EXPECT_EQ(metric(iss, k), 0) << k;
+  }
+  for (const char* k : {"ofmaps_checksum", "fc_output_checksum", "fc_class", "conv_macs", "ips.cnn.layers"})
+    EXPECT_EQ(metric(iss, k), metric(nat, k)) << k;
+  for (const char* k : {"conv_cycles", "layers.conv1.cycles"}) {
+    const double n = metric(nat, k), i = metric(iss, k);
+    EXPECT_GT(n, 0) << k;
+    EXPECT_NEAR(i, n, 0.005 * n) << k << ": native " << n << ", iss " << i;
+  }
+  EXPECT_GT(metric(iss, "iss.irqs_taken"), 0);
+  // The FC layers ran as code: NEON faster than plain, every variant timed.
+  EXPECT_GT(metric(iss, "t_fc_softmax_plain_ms"), metric(iss, "t_fc_softmax_ms"));
+  EXPECT_GT(metric(iss, "t_fc_softmax_gemv_ms"), 0);
+}
+
+TEST(IssCnn, Vgg16ModeIssNamesTheMissingProgram) {
+  if (!iss_ready("cnn_vgg16")) GTEST_SKIP() << "no ARM firmware or ISS in this build";
+  Result r = kRun.run("cnn_vgg16", kVggArgs + " --set cpu.mode=iss --set cpu.elf=/nonexistent/fw.elf --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("cpu.elf"), std::string::npos) << r.out;
+  // Another system's program is not this one's.
+  r = kRun.run("cnn_vgg16", kVggArgs + " --set cpu.mode=iss --set cpu.elf=" + std::string(ZVP_BUILD_DIR) +
+                                "/firmware/arm/cca1s.elf --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("zvp_cnn_vgg16_params"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace zvp::test
