@@ -188,6 +188,7 @@ class CnnVgg16 final : public Scenario {
     if (iss_.configure(c, ZVP_ARM_FIRMWARE_DIR, "cnn_vgg16", sys_->ps(), {"zvp_cnn_vgg16_params"})) {
       fc_base_ = (kern_base_ + kb + 0xFFFFF) & ~0xFFFFFull;
       if (fcb) sys_->declare_dram_region("the FC weights", fc_base_, fcb);
+      iss_.declare_image(*sys_);
       setup_iss(c);
       return;
     }

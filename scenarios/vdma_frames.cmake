@@ -1,6 +1,7 @@
 # Standard-IP scenario: camera -> VDMA S2MM -> frame stores -> VDMA MM2S -> video out.
 if(TARGET zvp_ip_video_sc AND TARGET zvp_ip_axi_vdma_sc AND TARGET zvp_ip_axi_timer_sc)
   zvp_scenario(vdma_frames zvp_design)
+  target_compile_definitions(vdma_frames PRIVATE ZVP_ARM_FIRMWARE_DIR="${ZVP_ARM_FIRMWARE_DIR}")
 endif()
 
 # tests/platform/test_std_ips_sc.cpp uses the shells of the four standard IPs; a build without

@@ -6,12 +6,14 @@
 // VDMA's MM2S channel replays frames preloaded in DRAM instead of the camera. The PS runs the
 // firmware of firmware/apps/vdma_frames. Reports per-frame latency, fps, frame drops and
 // bandwidth per VDMA and per port, and verifies the frame stores and the displayed frame pixel
-// for pixel.
+// for pixel. With cpu.mode = iss the firmware is the compiled Cortex-A9 program
+// (firmware/apps/vdma_frames/vdma_frames_arm.cpp).
 #include <algorithm>
 #include <memory>
 #include <sstream>
 #include <vector>
 
+#include "firmware/apps/vdma_frames/vdma_frames_abi.h"
 #include "firmware/apps/vdma_frames/vdma_frames_app.h"
 #include "ip/axi_timer/axi_timer.h"
 #include "ip/axi_vdma/axi_vdma.h"
@@ -20,6 +22,7 @@
 #include "platform/design/builder.h"
 #include "platform/sc/run_report.h"
 #include "platform/sc/scenario.h"
+#include "scenarios/common/iss_program.h"
 
 namespace {
 
@@ -112,9 +115,50 @@ class VdmaFrames final : public Scenario {
 
     sys_->register_stats(env.stats);
     env.ref_clock_mhz = sys_->clock_mhz(sys_->clock_of(p_.vdma_in));
+    if (iss_.configure(c, ZVP_ARM_FIRMWARE_DIR, "vdma_frames", sys_->ps(), {"zvp_vdma_frames_params"})) {
+      setup_iss(c);
+      return;
+    }
     sys_->ps().cpu.set_firmware([this](Hal& hal) {
+      fw::preload_inputs(hal, p_);
       fw::VdmaFramesApp(hal, sys_->xparams(), p_, r_).run();
-      if (vo_ && vo_->core.frames_shown > 0) check_display();
+      checks(hal);
+    });
+  }
+
+  // After the run (free in both modes): the last written store and the last displayed frame.
+  void checks(Hal& hal) {
+    fw::verify_last_store(hal, p_, r_);
+    if (vo_ && vo_->core.frames_shown > 0) check_display();
+  }
+
+  // cpu.mode = iss: VdmaFramesApp compiled for the Cortex-A9 (vdma_frames_arm.cpp).
+  void setup_iss(Config& c) {
+    iss_.declare_image(*sys_);
+    zvp_vdma_frames_params a{};
+    IssProgram::put_name(c, a.vdma_in, sizeof a.vdma_in, p_.vdma_in, "frames.vdma_in");
+    IssProgram::put_name(c, a.vdma_out, sizeof a.vdma_out, p_.vdma_out, "frames.vdma_out");
+    IssProgram::put_name(c, a.timer, sizeof a.timer, p_.timer, "frames.timer");
+    IssProgram::put_name(c, a.iic, sizeof a.iic, p_.iic, "frames.iic");
+    a.source_ddr = p_.source_ddr, a.display = p_.display;
+    a.frames = p_.frames, a.width = p_.width, a.height = p_.height, a.stores = p_.stores, a.stride = p_.stride;
+    a.store_base = static_cast<uint32_t>(p_.store_base), a.input_base = static_cast<uint32_t>(p_.input_base);
+    a.frame_bytes = static_cast<uint32_t>(p_.frame_bytes);
+    a.timer_clock_hz = p_.timer_clock_hz, a.timer_has_timer1 = p_.timer_has_timer1;
+    iss_.write("zvp_vdma_frames_params", a);
+    iss_.set_xparams(sys_->xparams());
+    iss_.iss().set_hooks([this](const std::string& s) { env_.report_progress(s); }, nullptr);
+    sys_->ps().cpu.set_firmware([this](Hal& hal) {
+      fw::preload_inputs(hal, p_);
+      env_.report_progress("ARM program " + iss_.params().elf);
+      iss_.run(hal);
+      r_.s2mm_t = iss_.output<double>(ZVP_VDMA_S2MM_T);
+      r_.mm2s_t = iss_.output<double>(ZVP_VDMA_MM2S_T);
+      r_.s2mm_timer = iss_.output<uint32_t>(ZVP_VDMA_S2MM_TIMER);
+      const std::vector<double> t = iss_.output<double>(ZVP_VDMA_T_START_END);
+      r_.t_start = t.at(0), r_.t_end = t.at(1);
+      r_.vdma_errors = iss_.output<uint64_t>(ZVP_VDMA_ERRORS).at(0);
+      checks(hal);
     });
   }
 
@@ -146,6 +190,7 @@ class VdmaFrames final : public Scenario {
   void check_display();
 
   ScenarioEnv& env_;
+  IssProgram iss_;
   fw::VdmaFramesParams p_;
   fw::VdmaFramesResult r_;
   std::string cam_name_, vout_name_;
@@ -278,6 +323,7 @@ void VdmaFrames::finish() {
   st.value("display_verify_errors", double(display_errors_), "pixels",
            "last displayed frame (Y) vs the input frame it shows");
   st.value("vdma_error_status", double(r_.vdma_errors), "count", "VDMAs with error bits set");
+  if (iss_.enabled()) iss_.report(st);
   if (n != p_.frames || r_.store_errors || display_errors_ || r_.vdma_errors)
     throw std::runtime_error("vdma_frames verification failed: " + std::to_string(n) + "/" +
                              std::to_string(p_.frames) + " frames, " + std::to_string(r_.store_errors) +

@@ -89,6 +89,7 @@ zvp_arm_system(stereo ${ZVP_SRC}/firmware/apps/stereo/stereo_arm.cpp ${ZVP_SRC}/
 zvp_arm_system(cnn_vgg16 HEAP 0x800000 ${ZVP_SRC}/firmware/apps/cnn_vgg16/cnn_vgg16_arm.cpp
                ${ZVP_SRC}/firmware/kernels/fc_layers.cpp ${ZVP_SRC}/ip/cnn_simd/cnn_layout.cpp
                ${ZVP_SRC}/ip/cnn_simd/cnn_ref.cpp)
+zvp_arm_system(vdma_frames ${ZVP_SRC}/firmware/apps/vdma_frames/vdma_frames_arm.cpp)
 # The calibration's matrices: Eigen, header-only (the host's libeigen3-dev), scalar code (its
 # NEON packets do not compile against newlib's int32_t; the matrices are 3x3).
 find_path(ZVP_EIGEN3_DIR Eigen/Dense PATHS /usr/include/eigen3 NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)

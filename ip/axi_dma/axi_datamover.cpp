@@ -382,7 +382,8 @@ void S2mmMover::issue(uint64_t cycle) {
     }
     const uint32_t target = e.rx_done ? e.rx : e.cmd.len;
     // Nothing received beyond what is on the bus and more to come: no burst can be whole yet.
-    if (e.rx == e.issued && e.issued < target) return;
+    // A full buffer that drops the rest of its packet until TLAST has nothing more to write.
+    if (e.rx == e.issued && (e.issued < target || !e.rx_done)) return;
     const uint64_t addr = e.cmd.addr + e.issued;
     const uint32_t n = next_burst_bytes(addr, target - e.issued, cfg_.mm_bytes,
                                         cfg_.max_burst_beats);

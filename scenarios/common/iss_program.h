@@ -4,6 +4,7 @@
 // (the system's *_abi.h), the design's parameter table handed over as the simulator-control
 // input ZVP_SIM_INPUT_XPARAMS (platform/ps7/sim_ctrl.h), and the run reported as iss.*.
 #pragma once
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/design/builder.h"
 #include "platform/design/xparameters.h"
 #include "platform/mem/sparse_memory.h"
 #include "platform/ps7/a9_iss.h"
@@ -47,6 +49,17 @@ class IssProgram {
     return true;
   }
   bool enabled() const { return iss_ != nullptr; }
+  // The DRAM the program occupies (its loadable segments: code, data, heap, stacks) as a buffer
+  // of the design, so that a system buffer over it is refused (naming cpu.elf).
+  void declare_image(bd::System& sys) const {
+    uint64_t lo = ~0ull, hi = 0;
+    for (const auto& seg : iss_->image().segments) {
+      if (seg.mem_size == 0) continue;
+      lo = std::min<uint64_t>(lo, seg.addr);
+      hi = std::max<uint64_t>(hi, uint64_t{seg.addr} + seg.mem_size);
+    }
+    if (hi > lo) sys.declare_dram_region("the ARM program " + p_.elf, lo, hi - lo, "cpu.elf");
+  }
   A9Iss& iss() { return *iss_; }
   const IssParams& params() const { return p_; }
 

@@ -1,4 +1,4 @@
-// The CNN system with its firmware as a Cortex-A9 program (cpu.mode = iss: cnn_vgg16_app
+// The CNN system and vdma_frames with their firmware as Cortex-A9 programs (cpu.mode = iss: cnn_vgg16_app
 // compiled for the A9, firmware/apps/cnn_vgg16/cnn_vgg16_arm.cpp) against the same scenario
 // with the native firmware, on a reduced network (two CONV layers, two FC layers):
 // - the results are bit-identical: every layer's ofmaps equal cnn_ref (net.verify), the last
@@ -7,7 +7,9 @@
 // - the accelerator's cycles are the PL's and the DDR's: within 0.5 % of native mode (the CPU's
 //   time between the register accesses and around the interrupts differs: the executed
 //   program against the cost model);
-// - the FC layers' times are the executed code's (not compared: the cost model's are not).
+// - the FC layers' times are the executed code's (not compared: the cost model's are not);
+// - vdma_frames replaying frames from DDR: the same frames in the stores, the frame rate,
+//   the timer's frame period and the bandwidth within 0.5 %.
 #include <sys/stat.h>
 
 #include "scenario_run.h"
@@ -61,6 +63,29 @@ TEST(IssCnn, Vgg16ModeIssNamesTheMissingProgram) {
                                 "/firmware/arm/cca1s.elf --quiet");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("zvp_cnn_vgg16_params"), std::string::npos) << r.out;
+}
+
+TEST(IssVdmaFrames, StoresEqualNativeModeAndTheFrameRateMatches) {
+  if (!iss_ready("vdma_frames")) GTEST_SKIP() << "no ARM firmware or ISS in this build";
+  const std::string args = "--config " + kConfigDir + "vdma_frames_ddr.ini --set frames.count=4";
+  const nlohmann::json nat = kRun.run_json("vdma_frames", args, "vdma_native");
+  const nlohmann::json iss = kRun.run_json("vdma_frames", args + " --set cpu.mode=iss", "vdma_iss");
+  ASSERT_FALSE(nat.is_null());
+  ASSERT_FALSE(iss.is_null());
+  for (const char* k : {"store_verify_errors", "vdma_error_status", "capture_frame_drops"}) {
+    EXPECT_EQ(metric(nat, k), 0) << k;
+    EXPECT_EQ(metric(iss, k), 0) << k;
+  }
+  for (const char* k : {"frames_captured", "store_frame"}) EXPECT_EQ(metric(iss, k), metric(nat, k)) << k;
+  for (const char* k : {"capture_fps", "frame_period_timer_counts", "bw_vdma_in_mbps"}) {
+    const double n = metric(nat, k), i = metric(iss, k);
+    EXPECT_GT(n, 0) << k;
+    EXPECT_NEAR(i, n, 0.005 * n) << k << ": native " << n << ", iss " << i;
+  }
+  EXPECT_GT(metric(iss, "iss.irqs_taken"), 0);
+  const Result r = kRun.run("vdma_frames", args + " --set cpu.mode=iss --set cpu.elf=/nonexistent/fw.elf --quiet");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("cpu.elf"), std::string::npos) << r.out;
 }
 
 }  // namespace

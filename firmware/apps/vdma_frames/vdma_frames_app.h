@@ -2,8 +2,11 @@
 // capture VDMA's S2MM channel in circular mode over three frame stores (triple buffering) and,
 // once the first frame is in its store, the display VDMA's MM2S channel parked on the store
 // just completed (no genlock: the display never shows a store while it is being written). It
-// times the captured frames with the S2MM interrupts and the timer, stops everything after
-// `frames` frames and compares the last written store with the input frames.
+// times the captured frames with the S2MM interrupts and the timer and stops everything after
+// `frames` frames. Outside the measured run (free in both modes, the caller's): the input
+// frames' download (source = ddr, preload_inputs) and the check of the last written store
+// against the input frames (verify_last_store). The same source is the Cortex-A9 program of
+// cpu.mode = iss (vdma_frames_arm.cpp).
 // Hardware only through the HAL, the drivers and the design's parameter table: the instances
 // `vdma_in`, `vdma_out`, `timer` and `iic` (XPAR_<INSTANCE>_BASEADDR, XPAR_FABRIC_..._INTR).
 #pragma once
@@ -54,18 +57,6 @@ class VdmaFramesApp {
     Hal& hal = hal_;
     const unsigned kStores = p_.stores;
     const uint32_t hsize = 2 * p_.width;
-    if (p_.source_ddr) {
-      std::vector<uint8_t> img(p_.frame_bytes, 0);
-      for (unsigned k = 0; k < kStores; ++k) {
-        for (unsigned y = 0; y < p_.height; ++y)
-          for (unsigned x = 0; x < p_.width; ++x) {
-            const uint16_t v = p_.expected(k, x, y);
-            img[size_t(y) * p_.stride + 2 * x] = static_cast<uint8_t>(v);
-            img[size_t(y) * p_.stride + 2 * x + 1] = static_cast<uint8_t>(v >> 8);
-          }
-        hal.load_ddr(p_.input_base + k * p_.frame_bytes, img.data(), p_.frame_bytes);
-      }
-    }
     // Camera configuration over IIC (the register stub answers and does nothing).
     const UINTPTR iic = static_cast<UINTPTR>(xp_.base(p_.iic));
     Xil_Out32(iic + axi_iic::kSoftr, axi_iic::kSoftrKey);
@@ -96,9 +87,8 @@ class VdmaFramesApp {
       inputs[k] = static_cast<UINTPTR>(p_.input_base + k * p_.frame_bytes);
     }
     const uint32_t id_s2mm = xp_.intr(p_.vdma_in, "s2mm_introut");
-    XScuGic gic;
-    XScuGic_Connect(&gic, id_s2mm, &VdmaFramesApp::on_s2mm, this);
-    XScuGic_Enable(&gic, id_s2mm);
+    hal.gic_connect(id_s2mm, &VdmaFramesApp::on_s2mm, this);
+    hal.gic_enable(id_s2mm, true);
     r_.t_start = hal.now_s();
     din_.config(VdmaDir::kWrite, s);
     din_.set_buffer_addr(VdmaDir::kWrite, stores.data(), kStores);
@@ -111,7 +101,7 @@ class VdmaFramesApp {
     }
     uint32_t id_mm2s = 0;
     while (r_.s2mm_t.size() < p_.frames) {
-      Xil_WaitForInterrupt();
+      hal.wfi();
       // The display starts once the first frame is in its store.
       if (p_.display && !out_started_ && !r_.s2mm_t.empty()) {
         AxiVdmaDevCfg ocfg;
@@ -125,16 +115,16 @@ class VdmaFramesApp {
         dout_.config(VdmaDir::kRead, so);
         dout_.set_buffer_addr(VdmaDir::kRead, stores.data(), kStores);
         id_mm2s = xp_.intr(p_.vdma_out, "mm2s_introut");
-        XScuGic_Connect(&gic, id_mm2s, &VdmaFramesApp::on_mm2s, this);
-        XScuGic_Enable(&gic, id_mm2s);
+        hal.gic_connect(id_mm2s, &VdmaFramesApp::on_mm2s, this);
+        hal.gic_enable(id_mm2s, true);
         dout_.intr_enable(kVdmaIxrFrameCnt | kVdmaIxrError, VdmaDir::kRead);
         if (dout_.start(VdmaDir::kRead) != 0) throw std::runtime_error("vdma_out did not start");
         out_started_ = true;
       }
     }
     r_.t_end = hal.now_s();
-    XScuGic_Disable(&gic, id_s2mm);
-    if (p_.display) XScuGic_Disable(&gic, id_mm2s);
+    hal.gic_enable(id_s2mm, false);
+    if (p_.display) hal.gic_enable(id_mm2s, false);
     r_.vdma_errors = din_.errors(VdmaDir::kWrite) != 0;
     if (p_.display) r_.vdma_errors += dout_.errors(VdmaDir::kRead) != 0;
     din_.stop(VdmaDir::kWrite);
@@ -144,9 +134,6 @@ class VdmaFramesApp {
          ++i)
       usleep_bsp(1);
     tmr_.stop(0);
-    // The store the last interrupt reported complete: frames go round the stores in order.
-    const unsigned last_store = (static_cast<unsigned>(r_.s2mm_t.size()) - 1) % kStores;
-    r_.store_errors = verify_store(last_store, &r_.store_frame);
   }
 
  private:
@@ -165,30 +152,6 @@ class VdmaFramesApp {
     a->r_.mm2s_t.push_back(a->hal_.now_s());
     a->dout_.intr_clear(axi_vdma::kSrIrqAll, VdmaDir::kRead);
   }
-  // Compares frame store `store` with every input frame that could be in it; returns the
-  // mismatching bytes against the best match and its frame number.
-  uint64_t verify_store(unsigned store, int* frame_found) {
-    std::vector<uint8_t> buf(p_.frame_bytes);
-    hal_.read_ddr(p_.store_base + store * p_.frame_bytes, buf.data(), p_.frame_bytes);
-    const unsigned candidates = p_.candidates();
-    uint64_t best = UINT64_MAX;
-    for (unsigned f = 0; f < candidates; ++f) {
-      uint64_t bad = 0;
-      for (unsigned y = 0; y < p_.height && bad < best; ++y)
-        for (unsigned x = 0; x < p_.width; ++x) {
-          const uint16_t v = p_.expected(f, x, y);
-          const uint8_t* q = &buf[size_t(y) * p_.stride + 2 * x];
-          bad += (q[0] != (v & 0xFF)) + (q[1] != (v >> 8));
-        }
-      if (bad < best) {
-        best = bad;
-        *frame_found = static_cast<int>(f);
-      }
-      if (best == 0) break;
-    }
-    return best;
-  }
-
   Hal& hal_;
   const XParams& xp_;
   const VdmaFramesParams& p_;
@@ -197,6 +160,49 @@ class VdmaFramesApp {
   AxiTimerDriver tmr_;
   bool out_started_ = false;
 };
+
+// The input frames in DRAM (source = ddr): frame k of the stores' layout at input_base + k x
+// frame_bytes, a debugger's download before the run.
+inline void preload_inputs(Hal& hal, const VdmaFramesParams& p) {
+  if (!p.source_ddr) return;
+  std::vector<uint8_t> img(p.frame_bytes, 0);
+  for (unsigned k = 0; k < p.stores; ++k) {
+    for (unsigned y = 0; y < p.height; ++y)
+      for (unsigned x = 0; x < p.width; ++x) {
+        const uint16_t v = p.expected(k, x, y);
+        img[size_t(y) * p.stride + 2 * x] = static_cast<uint8_t>(v);
+        img[size_t(y) * p.stride + 2 * x + 1] = static_cast<uint8_t>(v >> 8);
+      }
+    hal.load_ddr(p.input_base + k * p.frame_bytes, img.data(), p.frame_bytes);
+  }
+}
+
+// The store the last interrupt reported complete (frames go round the stores in order)
+// against every input frame that could be in it: the mismatching bytes against the best match
+// (store_errors) and its frame number (store_frame).
+inline void verify_last_store(Hal& hal, const VdmaFramesParams& p, VdmaFramesResult& r) {
+  if (r.s2mm_t.empty()) return;
+  const unsigned store = (static_cast<unsigned>(r.s2mm_t.size()) - 1) % p.stores;
+  std::vector<uint8_t> buf(p.frame_bytes);
+  hal.read_ddr(p.store_base + store * p.frame_bytes, buf.data(), p.frame_bytes);
+  const unsigned candidates = p.candidates();
+  uint64_t best = UINT64_MAX;
+  for (unsigned f = 0; f < candidates; ++f) {
+    uint64_t bad = 0;
+    for (unsigned y = 0; y < p.height && bad < best; ++y)
+      for (unsigned x = 0; x < p.width; ++x) {
+        const uint16_t v = p.expected(f, x, y);
+        const uint8_t* q = &buf[size_t(y) * p.stride + 2 * x];
+        bad += (q[0] != (v & 0xFF)) + (q[1] != (v >> 8));
+      }
+    if (bad < best) {
+      best = bad;
+      r.store_frame = static_cast<int>(f);
+    }
+    if (best == 0) break;
+  }
+  r.store_errors = best;
+}
 
 }  // namespace fw
 }  // namespace zvp
