@@ -68,6 +68,7 @@ struct DdrSchedParams {
   Store wr{2, 8, 1};
   bool page_close = false;  // reg_ddrc_pageclose
   bool bank_ready = false;  // reorder misses by bank readiness (not only by age)
+  unsigned search_depth = 0;  // bank_ready: the oldest this many transactions are candidates (0: all)
   unsigned lookahead = 2;
   unsigned rdwr_idle_gap = 1;  // DDRC clocks the preferred store stays empty before the
                                // other direction is served (reg_ddrc_rdwr_idle_gap, ps7_init 1)
