@@ -120,6 +120,15 @@ void DdrParams::read_device(Config& c, const std::string& s) {
                 "DDRC clocks (DRAM clocks) the preferred direction's store stays empty before the other is served"));
   q.lookahead = static_cast<unsigned>(c.get_int(p + "sched_lookahead", q.lookahead, 1, 8,
                                                 "transactions planned ahead of their first column command"));
+  const std::string wp = c.get_string(p + "wr_path", "none", {"none", "port", "shared"},
+                                      "write data path from the ports' write RAM to the DRAM: keeps up "
+                                      "(none), one per port, or one shared by the ports");
+  q.wr_path = wp == "port" ? DdrSchedParams::kWrPathPort
+              : wp == "shared" ? DdrSchedParams::kWrPathShared : DdrSchedParams::kWrPathNone;
+  q.wr_path_bytes = c.get_double(p + "wr_path_bytes", port_bits / 8.0, 1, 1024,
+                                 "write data path bytes per DDRI clock (ddr.port_clock_mhz)");
+  q.wr_path_gap = c.get_double(p + "wr_path_gap", 0, 0, 64,
+                               "write data path: DDRI clocks it rests after each write transaction");
   q.ctrl_ratio = clock_mhz / port_clock_mhz;
   const int64_t pipe_def = std::max<int64_t>(0, int64_t(latency_cycles) - timing.rcd - timing.cl);
   pipeline_cycles = static_cast<unsigned>(c.get_int(

@@ -73,7 +73,8 @@ int64_t DramDevice::earliest_act(unsigned bank, int64_t t) const {
   return t;
 }
 
-DramDevice::Plan DramDevice::plan(const DramAddr& a, bool write, unsigned n, int64_t from) const {
+DramDevice::Plan DramDevice::plan(const DramAddr& a, bool write, unsigned n, int64_t from,
+                                  int64_t cas_from) const {
   Plan p;
   p.n = n;
   p.write = write;
@@ -105,7 +106,8 @@ DramDevice::Plan DramDevice::plan(const DramAddr& a, bool write, unsigned n, int
     const unsigned wtr = (multi_bg && g == last_wr_bg_) ? t_.wtr_l : t_.wtr_s;
     p.turn_cas = last_wr_ + t_.cwl + t_.bl / 2 + wtr;
   }
-  cas = std::max(cas, std::max(p.ccd_cas, p.turn_cas));
+  p.data_cas = cas_from;
+  cas = std::max(cas, std::max(std::max(p.ccd_cas, p.turn_cas), cas_from));
   const unsigned step = multi_bg ? t_.ccd_l : t_.ccd_s;  // the bursts of one access: one bank
   p.cas0 = cas;
   p.casn = cas + int64_t(n - 1) * step;

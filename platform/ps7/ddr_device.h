@@ -81,12 +81,14 @@ class DramDevice {
     // row (ACT + tRCD, the ACT after tRP, tRAS, tRC, tRRD, tFAW or tRFC), the previous column
     // command (tCCD) and the bus direction (tWTR after a write, tRTW after a read).
     int64_t row_cas = 0, ccd_cas = 0, turn_cas = 0;
+    int64_t data_cas = 0;  // the write data reach the controller's data path (0: no bound)
   };
 
   DramDevice(const DdrTiming& t, const DdrGeometry& g);
 
-  // Earliest commands for n column accesses (bursts of bl) to a, none before `from`.
-  Plan plan(const DramAddr& a, bool write, unsigned n, int64_t from) const;
+  // Earliest commands for n column accesses (bursts of bl) to a, none before `from`, the first
+  // column command not before `cas_from`.
+  Plan plan(const DramAddr& a, bool write, unsigned n, int64_t from, int64_t cas_from = 0) const;
   void commit(const DramAddr& a, const Plan& p);
   // Closes the bank's row at the earliest legal cycle at or after `from` (auto-precharge).
   void precharge(unsigned bank, int64_t from);

@@ -124,7 +124,8 @@ void DdrScheduler::attribute(const DdrTxn& t, const DramDevice::Plan& p, int64_t
   const std::pair<int64_t, unsigned> b[] = {{ref_done_ + tm.rcd + lat, kRefresh},
                                             {p.row_cas + lat, kRow},
                                             {p.turn_cas + lat, kTurnaround},
-                                            {p.ccd_cas + lat, kOther}};
+                                            {p.ccd_cas + lat, kOther},
+                                            {p.data_cas + lat, kOther}};
   const auto* bind = &b[0];
   for (const auto& e : b)
     if (e.first > bind->first) bind = &e;
@@ -291,8 +292,22 @@ void DdrScheduler::decide(int64_t c) {
     if ((q.pre >= 0 ? q.pre : q.act) <= c) pick = i;
   }
   if (pick == v.size()) pick = 0;
-  const DramDevice::Plan best = dev_.plan(v[pick].a, v[pick].write, v[pick].n, c);
   DdrTxn t = v[pick];
+  int64_t cas_from = 0;
+  if (t.write && p_.wr_path != DdrSchedParams::kWrPathNone) {
+    // Burst i's data have crossed at start + (i + 1) x per_burst; its data go on the bus at
+    // cas0 + i x tCCD + CWL.
+    const DdrTiming& tm = dev_.timing();
+    double& free = wr_path_free_[p_.wr_path == DdrSchedParams::kWrPathPort ? t.port : 0];
+    const double start = std::max(double(c), free);
+    const double per_burst = double(dev_.geometry().bus_bytes) * tm.bl / p_.wr_path_bytes * p_.ctrl_ratio;
+    const double step = dev_.geometry().bank_groups > 1 ? tm.ccd_l : tm.ccd_s;
+    double need = 0;
+    for (unsigned i = 0; i < t.n; ++i) need = std::max(need, start + (i + 1) * per_burst - i * step - tm.cwl);
+    cas_from = static_cast<int64_t>(std::ceil(need - 1e-9));
+    free = start + t.n * per_burst + p_.wr_path_gap * p_.ctrl_ratio;
+  }
+  const DramDevice::Plan best = dev_.plan(t.a, t.write, t.n, c, cas_from);
   v.erase(v.begin() + static_cast<long>(pick));
   if (t.write ? store_[kWr].empty() : store_[kHpr].empty() && store_[kLpr].empty())
     idle_from_[t.write ? 1 : 0] = c;

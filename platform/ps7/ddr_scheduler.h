@@ -70,6 +70,15 @@ struct DdrSchedParams {
   bool bank_ready = false;  // reorder misses by bank readiness (not only by age)
   unsigned search_depth = 0;  // bank_ready: the oldest this many transactions are candidates (0: all)
   unsigned lookahead = 2;
+  // The write data path from the DDRI ports' write data RAM to the DRAM (ddr.wr_path): none (the
+  // data keep up with the DRAM), one path per port, or one path shared by the ports. The data of
+  // a write move when the DDRC decides it (the write data pointer), wr_path_bytes per DDRI clock,
+  // and the path rests wr_path_gap DDRI clocks after each transaction; each DRAM burst's data
+  // must have crossed before its WR's data go on the bus.
+  enum WrPath { kWrPathNone, kWrPathPort, kWrPathShared };
+  WrPath wr_path = kWrPathNone;
+  double wr_path_bytes = 8;  // per DDRI clock (the 64-bit port)
+  double wr_path_gap = 0;    // DDRI clocks
   unsigned rdwr_idle_gap = 1;  // DDRC clocks the preferred store stays empty before the
                                // other direction is served (reg_ddrc_rdwr_idle_gap, ps7_init 1)
   double ctrl_ratio = 1.5;  // DRAM clocks per DDRI clock (DDR_2x): the ports' aging counters
@@ -183,6 +192,7 @@ class DdrScheduler {
   Listener* l_;
   std::array<std::deque<DdrTxn>, 8> req_;  // port * 2 + write
   std::array<int64_t, 8> last_grant_{};
+  std::array<double, 4> wr_path_free_{{0, 0, 0, 0}};  // per port, or [0] when shared
   std::array<unsigned, 2> rr_{{0, 0}};  // next port in round-robin order, reads / writes
   bool grant_write_ = false;            // the type of the last grant (stage 2)
   bool have_last_grant_ = false;

@@ -268,6 +268,32 @@ TEST(DdrDevice, BankReadySearchDepthBoundsWhoMayOvertake) {
   EXPECT_EQ(second(true, 3), 3);
 }
 
+// The write data path (ddr.wr_path): two writes of four DRAM bursts, A from port 2 (bank 0)
+// and B from port 3 (bank 1), both ready at 100 and decided at 100 (two planned ahead). At 8
+// bytes per DDRI clock and 1.5 DRAM clocks per DDRI clock a 32-byte burst crosses in 6 clocks;
+// burst i of a write goes on the bus at cas0 + 4 i + CWL 6 and must have crossed by then.
+// A: path 100 ... 124, cas0 >= 100 + 24 - 12 - 6 = 106, its ACT (100) + tRCD = 107 binds.
+// B without a path bound: after A's last WR (107 + 12) + tCCD = 123. One path per port: B's
+// own path starts at 100, no later than that. One shared path: B's data cross 124 ... 148,
+// cas0 >= 124 + 24 - 12 - 6 = 130.
+TEST(DdrDevice, WriteDataPathBoundsTheFirstWr) {
+  auto cas_b = [](DdrSchedParams::WrPath path) {
+    Core c;
+    c.p.ctrl_ratio = 1.5;
+    c.p.wr_path = path;
+    c.p.wr_path_bytes = 8;
+    c.make();
+    c.s->push(txn(1, true, 0, 0, 4, 100, 2));
+    c.s->push(txn(2, true, 1, 0, 4, 100, 3));
+    c.run();
+    EXPECT_EQ(c.rec.ev[1].p.cas0, 107);
+    return c.rec.ev[2].p.cas0;
+  };
+  EXPECT_EQ(cas_b(DdrSchedParams::kWrPathNone), 123);
+  EXPECT_EQ(cas_b(DdrSchedParams::kWrPathPort), 123);
+  EXPECT_EQ(cas_b(DdrSchedParams::kWrPathShared), 130);
+}
+
 // A write queued beside a stream of reads is served only when the write store starves: it
 // goes critical after wr_max_starve_x32 x 32 clocks of the DDRC core, which runs at the DRAM
 // clock (ps7_init's 2 x 32 = 64 DRAM clocks), while reads keep coming. The DDRI's clock ratio
