@@ -112,9 +112,9 @@ void DdrParams::read_device(Config& c, const std::string& s) {
   q.bank_ready = c.get_string(p + "sched_policy", q.bank_ready ? "bank_ready" : "frfcfs", {"frfcfs", "bank_ready"},
                               "order of queued accesses: page hits then oldest (frfcfs), or page hits, "
                               "then the oldest whose bank is ready, then oldest (bank_ready)") == "bank_ready";
-  q.search_depth = static_cast<unsigned>(c.get_int(p + "sched_search_depth", q.search_depth, 0, 256,
-                                                   "bank_ready: the oldest this many queued transactions may "
-                                                   "overtake by bank readiness (0: all)"));
+  q.search_entries = static_cast<unsigned>(c.get_int(p + "sched_search_entries", q.search_entries, 0, 256,
+                                                     "bank_ready: only accesses beginning within the oldest this "
+                                                     "many store entries (DRAM bursts) may overtake (0: all)"));
   q.rdwr_idle_gap = static_cast<unsigned>(
       c.get_int(p + "rdwr_idle_gap", q.rdwr_idle_gap, 0, 127,
                 "DDRC clocks (DRAM clocks) the preferred direction's store stays empty before the other is served"));

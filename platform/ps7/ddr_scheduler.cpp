@@ -286,8 +286,9 @@ void DdrScheduler::decide(int64_t c) {
   size_t pick = v.size();
   for (size_t i = 0; i < v.size() && pick == v.size(); ++i)
     if (dev_.row_open(v[i].a.bank, v[i].a.row)) pick = i;
-  const size_t depth = p_.search_depth ? std::min<size_t>(p_.search_depth, v.size()) : v.size();
-  for (size_t i = 0; p_.bank_ready && i < depth && pick == v.size(); ++i) {
+  unsigned before = 0;  // entries of the older transactions
+  for (size_t i = 0; p_.bank_ready && i < v.size() && pick == v.size(); before += v[i].n, ++i) {
+    if (p_.search_entries && before >= p_.search_entries) break;
     const DramDevice::Plan q = dev_.plan(v[i].a, v[i].write, v[i].n, c);
     if ((q.pre >= 0 ? q.pre : q.act) <= c) pick = i;
   }

@@ -68,7 +68,9 @@ struct DdrSchedParams {
   Store wr{2, 8, 1};
   bool page_close = false;  // reg_ddrc_pageclose
   bool bank_ready = false;  // reorder misses by bank readiness (not only by age)
-  unsigned search_depth = 0;  // bank_ready: the oldest this many transactions are candidates (0: all)
+  // bank_ready: only the transactions that begin within the oldest this many store entries (DRAM
+  // bursts) may overtake the oldest (0: all).
+  unsigned search_entries = 0;
   unsigned lookahead = 2;
   // The write data path from the DDRI ports' write data RAM to the DRAM (ddr.wr_path): none (the
   // data keep up with the DRAM), one path per port, or one path shared by the ports. The data of

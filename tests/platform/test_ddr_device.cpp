@@ -240,18 +240,18 @@ TEST(DdrDevice, ClosePagePolicyPrechargesUnwantedRows) {
   EXPECT_EQ(c.rec.ev[2].p.data_end - 1000, 18);
 }
 
-// Order within a store, bank_ready and its search depth. Read 0 (bank 0, row 0, four bursts)
+// Order within a store, bank_ready and its search window (store entries). Read 0 (bank 0, row 0, four bursts)
 // goes first: ACT 0, RDs 7 ... 19. Reads 1 and 2 (bank 0, rows 1 and 2) and 3 (bank 1) arrive
 // at 10, when read 0's RDs are under way and the next decision is taken: bank 0's PRE must wait
 // for max(ACT 0 + tRAS 20, RD 19 + tRTP 4) = 23, bank 1's ACT may go at once (tRRD: 0 + 6).
 // Age order (frfcfs) takes read 1; bank_ready over all entries takes read 3; over the oldest
-// two (sched_search_depth 2) reads 1 and 2 both wait for bank 0, so the oldest, read 1, goes;
-// over the oldest three, read 3.
-TEST(DdrDevice, BankReadySearchDepthBoundsWhoMayOvertake) {
-  auto second = [](bool bank_ready, unsigned depth) {
+// two entries (sched_search_entries 2; one burst each) reads 1 and 2 both wait for bank 0, so
+// the oldest, read 1, goes; over the oldest three, read 3.
+TEST(DdrDevice, BankReadySearchWindowBoundsWhoMayOvertake) {
+  auto second = [](bool bank_ready, unsigned entries) {
     Core c;
     c.p.bank_ready = bank_ready;
-    c.p.search_depth = depth;
+    c.p.search_entries = entries;
     c.make();
     c.s->push(txn(0, false, 0, 0, 4, 0));
     c.s->push(txn(1, false, 0, 1, 1, 10));
@@ -263,7 +263,7 @@ TEST(DdrDevice, BankReadySearchDepthBoundsWhoMayOvertake) {
   };
   EXPECT_EQ(second(false, 0), 1);
   EXPECT_EQ(second(true, 0), 3);
-  EXPECT_EQ(second(true, 1), 1);  // depth 1 is age order
+  EXPECT_EQ(second(true, 1), 1);  // one entry: age order
   EXPECT_EQ(second(true, 2), 1);
   EXPECT_EQ(second(true, 3), 3);
 }
