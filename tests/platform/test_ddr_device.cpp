@@ -571,9 +571,11 @@ struct Pattern {
 // Efficiency = bytes moved / (time x peak). Where the model meets UG585 within 3 points the
 // expectation is UG585's figure; elsewhere it is the model's own, with UG585 beside it (see
 // docs/DDR.md for why they differ).
-double efficiency(const std::string& cfg_name, unsigned kb_per_master) {
+double efficiency(const std::string& cfg_name, unsigned kb_per_master, const std::string& over = "") {
   Config cfg;
-  cfg.load_file(std::string(ZVP_TEST_DATA) + "/../../scenarios/configs/" + cfg_name);
+  const std::string dir = std::string(ZVP_TEST_DATA) + "/../../scenarios/configs/";
+  cfg.load_file(dir + cfg_name);
+  if (!over.empty()) cfg.load_file(dir + over);
   ZynqParams zp;
   zp.read(cfg);
   ZynqPs ps("ps", zp);
@@ -599,6 +601,7 @@ double efficiency(const std::string& cfg_name, unsigned kb_per_master) {
 void PrintTo(const Pattern& p, std::ostream* os) { *os << p.name; }
 
 class DdrEfficiency : public ::testing::TestWithParam<Pattern> {};
+class DdrEfficiencyWindow : public ::testing::TestWithParam<Pattern> {};
 
 }  // namespace
 
@@ -617,4 +620,22 @@ INSTANTIATE_TEST_SUITE_P(Ug585, DdrEfficiency,
                                            Pattern{"rand_wr", 87, 74.4, 1.5},
                                            Pattern{"seq_mix", 87, 87, 3},     // meets UG585
                                            Pattern{"rand_mix", 79, 74.1, 1.5}),
+                         [](const ::testing::TestParamInfo<Pattern>& i) { return std::string(i.param.name); });
+
+// The same patterns with ddr_device_window.ini (bank_ready over the oldest 8 store entries,
+// calibrated to the random reads; one write data path per port). Sequential writes stay above
+// UG585 (docs/DDR.md).
+TEST_P(DdrEfficiencyWindow, EmergesFromThePattern) {
+  const Pattern& p = GetParam();
+  const double e = efficiency(std::string("ddr_bw_eff_") + p.name + ".ini", 2048, "ddr_device_window.ini");
+  EXPECT_NEAR(e, p.expect, p.tol) << p.name << " (UG585 " << p.ug585 << " %)";
+}
+
+INSTANTIATE_TEST_SUITE_P(Ug585, DdrEfficiencyWindow,
+                         ::testing::Values(Pattern{"seq_rd", 97, 97, 3},      // meets UG585
+                                           Pattern{"rand_rd", 92, 92, 3},     // calibrated
+                                           Pattern{"seq_wr", 90, 94.7, 1.5},
+                                           Pattern{"rand_wr", 87, 87, 3},     // meets UG585
+                                           Pattern{"seq_mix", 87, 87, 3},     // meets UG585
+                                           Pattern{"rand_mix", 79, 79, 3}),   // meets UG585
                          [](const ::testing::TestParamInfo<Pattern>& i) { return std::string(i.param.name); });
