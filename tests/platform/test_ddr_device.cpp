@@ -240,6 +240,60 @@ TEST(DdrDevice, ClosePagePolicyPrechargesUnwantedRows) {
   EXPECT_EQ(c.rec.ev[2].p.data_end - 1000, 18);
 }
 
+// Order within a store, bank_ready and its search window (store entries). Read 0 (bank 0, row 0, four bursts)
+// goes first: ACT 0, RDs 7 ... 19. Reads 1 and 2 (bank 0, rows 1 and 2) and 3 (bank 1) arrive
+// at 10, when read 0's RDs are under way and the next decision is taken: bank 0's PRE must wait
+// for max(ACT 0 + tRAS 20, RD 19 + tRTP 4) = 23, bank 1's ACT may go at once (tRRD: 0 + 6).
+// Age order (frfcfs) takes read 1; bank_ready over all entries takes read 3; over the oldest
+// two entries (sched_search_entries 2; one burst each) reads 1 and 2 both wait for bank 0, so
+// the oldest, read 1, goes; over the oldest three, read 3.
+TEST(DdrDevice, BankReadySearchWindowBoundsWhoMayOvertake) {
+  auto second = [](bool bank_ready, unsigned entries) {
+    Core c;
+    c.p.bank_ready = bank_ready;
+    c.p.search_entries = entries;
+    c.make();
+    c.s->push(txn(0, false, 0, 0, 4, 0));
+    c.s->push(txn(1, false, 0, 1, 1, 10));
+    c.s->push(txn(2, false, 0, 2, 1, 10));
+    c.s->push(txn(3, false, 1, 0, 1, 10));
+    c.run();
+    EXPECT_EQ(c.rec.order.size(), 4u);
+    return c.rec.order.size() > 1 ? c.rec.order[1] : -1L;
+  };
+  EXPECT_EQ(second(false, 0), 1);
+  EXPECT_EQ(second(true, 0), 3);
+  EXPECT_EQ(second(true, 1), 1);  // one entry: age order
+  EXPECT_EQ(second(true, 2), 1);
+  EXPECT_EQ(second(true, 3), 3);
+}
+
+// The write data path (ddr.wr_path): two writes of four DRAM bursts, A from port 2 (bank 0)
+// and B from port 3 (bank 1), both ready at 100 and decided at 100 (two planned ahead). At 8
+// bytes per DDRI clock and 1.5 DRAM clocks per DDRI clock a 32-byte burst crosses in 6 clocks;
+// burst i of a write goes on the bus at cas0 + 4 i + CWL 6 and must have crossed by then.
+// A: path 100 ... 124, cas0 >= 100 + 24 - 12 - 6 = 106, its ACT (100) + tRCD = 107 binds.
+// B without a path bound: after A's last WR (107 + 12) + tCCD = 123. One path per port: B's
+// own path starts at 100, no later than that. One shared path: B's data cross 124 ... 148,
+// cas0 >= 124 + 24 - 12 - 6 = 130.
+TEST(DdrDevice, WriteDataPathBoundsTheFirstWr) {
+  auto cas_b = [](DdrSchedParams::WrPath path) {
+    Core c;
+    c.p.ctrl_ratio = 1.5;
+    c.p.wr_path = path;
+    c.p.wr_path_bytes = 8;
+    c.make();
+    c.s->push(txn(1, true, 0, 0, 4, 100, 2));
+    c.s->push(txn(2, true, 1, 0, 4, 100, 3));
+    c.run();
+    EXPECT_EQ(c.rec.ev[1].p.cas0, 107);
+    return c.rec.ev[2].p.cas0;
+  };
+  EXPECT_EQ(cas_b(DdrSchedParams::kWrPathNone), 123);
+  EXPECT_EQ(cas_b(DdrSchedParams::kWrPathPort), 123);
+  EXPECT_EQ(cas_b(DdrSchedParams::kWrPathShared), 130);
+}
+
 // A write queued beside a stream of reads is served only when the write store starves: it
 // goes critical after wr_max_starve_x32 x 32 clocks of the DDRC core, which runs at the DRAM
 // clock (ps7_init's 2 x 32 = 64 DRAM clocks), while reads keep coming. The DDRI's clock ratio
@@ -517,9 +571,11 @@ struct Pattern {
 // Efficiency = bytes moved / (time x peak). Where the model meets UG585 within 3 points the
 // expectation is UG585's figure; elsewhere it is the model's own, with UG585 beside it (see
 // docs/DDR.md for why they differ).
-double efficiency(const std::string& cfg_name, unsigned kb_per_master) {
+double efficiency(const std::string& cfg_name, unsigned kb_per_master, const std::string& over = "") {
   Config cfg;
-  cfg.load_file(std::string(ZVP_TEST_DATA) + "/../../scenarios/configs/" + cfg_name);
+  const std::string dir = std::string(ZVP_TEST_DATA) + "/../../scenarios/configs/";
+  cfg.load_file(dir + cfg_name);
+  if (!over.empty()) cfg.load_file(dir + over);
   ZynqParams zp;
   zp.read(cfg);
   ZynqPs ps("ps", zp);
@@ -545,6 +601,7 @@ double efficiency(const std::string& cfg_name, unsigned kb_per_master) {
 void PrintTo(const Pattern& p, std::ostream* os) { *os << p.name; }
 
 class DdrEfficiency : public ::testing::TestWithParam<Pattern> {};
+class DdrEfficiencyWindow : public ::testing::TestWithParam<Pattern> {};
 
 }  // namespace
 
@@ -563,4 +620,22 @@ INSTANTIATE_TEST_SUITE_P(Ug585, DdrEfficiency,
                                            Pattern{"rand_wr", 87, 74.4, 1.5},
                                            Pattern{"seq_mix", 87, 87, 3},     // meets UG585
                                            Pattern{"rand_mix", 79, 74.1, 1.5}),
+                         [](const ::testing::TestParamInfo<Pattern>& i) { return std::string(i.param.name); });
+
+// The same patterns with ddr_device_window.ini (bank_ready over the oldest 8 store entries,
+// calibrated to the random reads; one write data path per port). Sequential writes stay above
+// UG585 (docs/DDR.md).
+TEST_P(DdrEfficiencyWindow, EmergesFromThePattern) {
+  const Pattern& p = GetParam();
+  const double e = efficiency(std::string("ddr_bw_eff_") + p.name + ".ini", 2048, "ddr_device_window.ini");
+  EXPECT_NEAR(e, p.expect, p.tol) << p.name << " (UG585 " << p.ug585 << " %)";
+}
+
+INSTANTIATE_TEST_SUITE_P(Ug585, DdrEfficiencyWindow,
+                         ::testing::Values(Pattern{"seq_rd", 97, 97, 3},      // meets UG585
+                                           Pattern{"rand_rd", 92, 92, 3},     // calibrated
+                                           Pattern{"seq_wr", 90, 94.7, 1.5},
+                                           Pattern{"rand_wr", 87, 87, 3},     // meets UG585
+                                           Pattern{"seq_mix", 87, 87, 3},     // meets UG585
+                                           Pattern{"rand_mix", 79, 79, 3}),   // meets UG585
                          [](const ::testing::TestParamInfo<Pattern>& i) { return std::string(i.param.name); });
