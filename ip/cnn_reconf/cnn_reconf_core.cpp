@@ -141,8 +141,8 @@ CnnReconfCore::CnnReconfCore(const CnnReconfConfig& cfg, AxisFifo& s_axis_ifmap,
   cms_ = cfg_.convmacs();
   bank_slots_ = cms_ * cr::kSlotStride;
   lsbw_ = std::max(1u, cfg_.lsb_word_bytes());
-  ra_.assign(cfg_.regarray_bytes(), 0);
   win_.assign(bank_slots_, 0);
+  cm_out_.assign(static_cast<size_t>(cfg_.t_n) * cms_, 0);
   lsb_.assign(static_cast<size_t>(cfg_.w_max) * lsbw_, 0);
   ofm_.assign(static_cast<size_t>(cfg_.h_max) * cfg_.w_max * cfg_.t_n, 0);
   pool_line_.assign(static_cast<size_t>(cfg_.w_max) * cfg_.t_n, 0);
@@ -251,12 +251,17 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
     const unsigned n = b / len, rem = b % len, st = rem / tm_, m = rem % tm_;
     kdest_[b] = static_cast<uint16_t>(n * bank_slots_ + wdest_[m * kk_ + st]);
   }
-  dot_len_ = (len + 15) / 16 * 16;
+  // Dot-product banks in RegArray order: coefficient (s, t, m) at line K-1-s, word K-1-t.
+  ra_len_ = len;
+  ra_pad_len_ = (len + 15) / 16 * 16;
   kdot_dest_.assign(k_block_bytes_, 0);
-  for (unsigned b = 0; b < k_block_bytes_; ++b)
-    kdot_dest_[b] = static_cast<uint16_t>(b / len * dot_len_ + b % len);
-  wdot_.assign(dot_len_, 0);
-  for (auto& bank : kdot_) bank.assign(static_cast<size_t>(cfg_.t_n) * dot_len_, 0);
+  kdot_m_.assign(k_block_bytes_, 0);
+  for (unsigned b = 0; b < k_block_bytes_; ++b) {
+    const unsigned n = b / len, rem = b % len, st = rem / tm_, m = rem % tm_, s = st / l.k, t = st % l.k;
+    kdot_dest_[b] = static_cast<uint16_t>(n * ra_pad_len_ + ((l.k - 1 - s) * l.k + (l.k - 1 - t)) * tm_ + m);
+    kdot_m_[b] = static_cast<uint8_t>(m);
+  }
+  for (auto& bank : kdot_) bank.assign(static_cast<size_t>(cfg_.t_n) * ra_pad_len_, 0);
   for (auto& bank : kbank_) std::fill(bank.begin(), bank.end(), int16_t{0});
   kbank_full_[0] = kbank_full_[1] = false;
   kl_step_ = kl_bytes_ = 0;
@@ -265,24 +270,27 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
     for (unsigned c = 0; c < cms_; ++c)  // K7: DSP17 idles in the first T_M ConvMACs
       netlists_.emplace_back(pat, pat == cr::Pattern::kK7 ? c >= tm_ : c >= cms_ / 2);
 
-  // Reconfigurable buffer.
-  std::fill(ra_.begin(), ra_.end(), uint8_t{0});
+  // Reconfigurable buffer: room for 64 shifts between two copies back to the top, and the zero
+  // padding of the dot products above the array.
+  ra_top_ = 64 * tm_;
+  ra_buf_.assign(ra_top_ + ra_pad_len_, 0);
+  ra_off_ = ra_top_;
   lsb_depth_ = l.k >= 2 ? l.w - l.k : 0;
   lsb_ptr_ = lsb_wraps_ = 0;
   shifted_ = 0;
   cur_left_ = cur_idx_ = 0;
   pos_in_frame_ = 0;
-  ws_ = wr_ = wc_ = 0;
+  ws_ = ws_mg_ = ws_ng_ = wr_ = wc_ = 0;
   windows_issued_ = 0;
+  update_window_need();
 
   // Pipeline.
   lat_cm_ = cr::ConvMacNetlist(pat, false).latency();
   lat_tail_ = 2 * cr::final_chain_dsps(cms_) + kOfmapsStoreLatency + kReluLatency;
-  ring_a_.assign(lat_cm_, Token{});
-  ring_b_.assign(lat_tail_, Token{});
-  val_a_.assign(static_cast<size_t>(lat_cm_) * cfg_.t_n * cms_, 0);
-  val_b_.assign(static_cast<size_t>(lat_tail_) * cfg_.t_n, 0);
-  head_a_ = head_b_ = 0;
+  ring_.assign(lat_cm_ + lat_tail_, Token{});
+  vals_.assign(static_cast<size_t>(lat_cm_ + lat_tail_) * cfg_.t_n, 0);
+  head_ = 0;
+  advances_ = first_win_advance_ = 0;
   meas_taken_ = first_win_taken_ = false;
   out_valid_ = false;
 
@@ -306,10 +314,12 @@ void CnnReconfCore::load_kernels() {
   int16_t* dst = kbank_[bank].data();
   int16_t* dot = kdot_[bank].data();
   const unsigned n = std::min(8u, k_block_bytes_ - kl_bytes_);
+  // Ifmaps beyond M in the last group read as zero: their coefficients count as zero.
+  const unsigned mv = kl_step_ % mgs_ == mgs_ - 1 ? m_last_ : tm_;
   for (unsigned i = 0; i < n; ++i) {
     const int16_t v = static_cast<int8_t>(b.data[0] >> (8 * i));
     dst[kdest_[kl_bytes_ + i]] = v;
-    dot[kdot_dest_[kl_bytes_ + i]] = v;
+    dot[kdot_dest_[kl_bytes_ + i]] = kdot_m_[kl_bytes_ + i] < mv ? v : int16_t{0};
   }
   kl_bytes_ += 8;
   if (kl_bytes_ >= k_block_bytes_) {
@@ -319,16 +329,17 @@ void CnnReconfCore::load_kernels() {
   }
 }
 
-bool CnnReconfCore::next_position(uint8_t* dst) {
+bool CnnReconfCore::next_position(int16_t* dst) {
   if (cur_left_ == 0) {
-    if (!in_.try_pop(cur_)) return false;
+    AxisBeat beat;
+    if (!in_.try_pop(beat)) return false;
     ++in_beats;
+    for (unsigned i = 0; i < 8; ++i) cur_[i] = static_cast<uint8_t>(beat.data[0] >> (8 * i));
     cur_left_ = ppb_;
     cur_idx_ = 0;
   }
   // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group.
-  const unsigned off = cur_idx_ * tm_;
-  for (unsigned m = 0; m < tm_; ++m) dst[m] = static_cast<uint8_t>(cur_.data[0] >> (8 * (off + m)));
+  std::memcpy(dst, cur_ + cur_idx_ * tm_, tm_ * sizeof(int16_t));
   ++cur_idx_;
   --cur_left_;
   if (++pos_in_frame_ == frame_) {  // a frame ends with its own (possibly partial) beat
@@ -338,50 +349,55 @@ bool CnnReconfCore::next_position(uint8_t* dst) {
   return true;
 }
 
-void CnnReconfCore::shift(const uint8_t* pos) {
-  const unsigned k = lp_.k, tm = tm_, line = k * tm, lines = k - 1;
-  // Line outputs (last word of lines 0..K-2), concatenated: the Line Shift Buffer write word.
-  uint8_t wr[64], rd[64];  // (K-1) x T_M <= 6 x 8 bytes
-  for (unsigned l = 0; l < lines; ++l) std::memcpy(wr + l * tm, &ra_[l * line + (k - 1) * tm], tm);
+void CnnReconfCore::shift(const int16_t* pos) {
+  const unsigned k = lp_.k, tm = tm_, line = k * tm;
+  if (ra_off_ < tm) {
+    std::memmove(&ra_buf_[ra_top_], &ra_buf_[ra_off_], ra_len_ * sizeof(int16_t));
+    ra_off_ = ra_top_;
+  }
+  // Every word moves one position up: word K-1 of line l (its line output) becomes word 0 of
+  // line l+1, the last word of line K-1 leaves.
+  ra_off_ -= tm;
+  int16_t* ra = &ra_buf_[ra_off_];
   if (lsb_depth_ > 0) {
-    // One read and one write at the pointer: the word read was written W-K shifts ago.
-    uint8_t* word = &lsb_[static_cast<size_t>(lsb_ptr_) * lsbw_];
-    std::memcpy(rd, word, lines * tm);
-    std::memcpy(word, wr, lines * tm);
+    // One read and one write at the pointer: the word read was written W-K shifts ago. The line
+    // outputs, concatenated, are the write word; slice l-1 of the read word enters line l.
+    int16_t* word = &lsb_[static_cast<size_t>(lsb_ptr_) * lsbw_];
+    for (unsigned l = 1; l < k; ++l) std::swap_ranges(ra + l * line, ra + l * line + tm, word + (l - 1) * tm);
     if (++lsb_ptr_ == lsb_depth_) {
       lsb_ptr_ = 0;
       ++lsb_wraps_;
     }
-  } else if (lines) {
-    std::memcpy(rd, wr, lines * tm);  // W = K: the lines follow each other directly
-  }
-  // Every RegArray line shifts by one word; word 0 of line l takes slice l-1 of the read word.
-  for (unsigned l = 0; l < k; ++l) {
-    uint8_t* base = &ra_[l * line];
-    std::memmove(base + tm, base, (k - 1) * tm);
-    std::memcpy(base, l == 0 ? pos : rd + (l - 1) * tm, tm);
-  }
+  }  // W = K: the lines follow each other directly
+  std::memcpy(ra, pos, tm * sizeof(int16_t));
   ++shifted_;
 }
 
-uint64_t CnnReconfCore::window_need() const {
+void CnnReconfCore::update_window_need() {
   // Newest position of the window of output (wr_, wc_): its bottom-right value, or the last
   // column of the row when the window reaches into the right padding.
   const unsigned k = lp_.k, s = lp_.stride, p = lp_.pad;
   const unsigned i = wr_ * s + k - 1 - p;
   const unsigned j = std::min(wc_ * s + k - 1 - p, lp_.w - 1);
-  return ws_ * frame_ + uint64_t{i} * lp_.w + j;
+  need_ = ws_ * frame_ + uint64_t{i} * lp_.w + j;
 }
 
 void CnnReconfCore::advance_window_pointer() {
   ++windows_issued_;
-  if (++wc_ < wo_) return;
-  wc_ = 0;
-  if (++wr_ < ho_) return;
-  wr_ = 0;
-  kbank_full_[ws_ & 1] = false;  // the step's last window left: its bank may be reloaded
-  ++ws_;
-  ++steps_done;
+  if (++wc_ >= wo_) {
+    wc_ = 0;
+    if (++wr_ >= ho_) {
+      wr_ = 0;
+      kbank_full_[ws_ & 1] = false;  // the step's last window left: its bank may be reloaded
+      ++ws_;
+      if (++ws_mg_ == mgs_) {
+        ws_mg_ = 0;
+        ++ws_ng_;
+      }
+      ++steps_done;
+    }
+  }
+  update_window_need();
 }
 
 void CnnReconfCore::issue_window(uint64_t cycle) {
@@ -389,21 +405,22 @@ void CnnReconfCore::issue_window(uint64_t cycle) {
   const int w = static_cast<int>(lp_.w);
   const int y0 = static_cast<int>(wr_) * st - pd, x0 = static_cast<int>(wc_) * st - pd;
   const int j = std::min(x0 + static_cast<int>(lp_.k) - 1, w - 1);
-  const unsigned mv = (ws_ % mgs_ == mgs_ - 1) ? m_last_ : tm_;
-  int32_t* out = &val_a_[static_cast<size_t>(head_a_) * cfg_.t_n * cms_];
+  int32_t* out = &vals_[static_cast<size_t>(head_) * cfg_.t_n];
   if (cfg_.netlist_eval)
-    convmac_window(y0, x0, j, mv, out);
+    convmac_window(y0, x0, j, ws_mg_ == mgs_ - 1 ? m_last_ : tm_, out);
   else
-    dot_window(y0, x0, j, mv, out);
-  Token& t = ring_a_[head_a_];
+    dot_window(y0, x0, j, out);
+  Token& t = ring_[head_];
   t.valid = true;
   t.step = ws_;
+  t.mg = ws_mg_;
+  t.ng = ws_ng_;
   t.r = wr_;
   t.c = wc_;
-  t.cycle = cycle;
   if (!first_win_taken_) {
     first_win_taken_ = true;
     first_win_cycle_ = cycle;
+    first_win_advance_ = advances_;
   }
   ++windows;
   macs += uint64_t{tm_} * kk_ * cfg_.t_n;
@@ -417,10 +434,11 @@ template <class F>
 void CnnReconfCore::for_each_window_column(int y0, int x0, int j, F&& f) const {
   const unsigned k = lp_.k, tm = tm_, line = k * tm;
   const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  const int16_t* ra = this->ra();
   for (unsigned s = 0; s < k; ++s) {
     const int y = y0 + static_cast<int>(s);
     if (y < 0 || y >= h) continue;
-    const uint8_t* lbase = &ra_[(k - 1 - s) * line];
+    const int16_t* lbase = ra + (k - 1 - s) * line;
     for (unsigned t = 0; t < k; ++t) {
       const int x = x0 + static_cast<int>(t);
       if (x < 0 || x >= w) continue;
@@ -432,40 +450,68 @@ void CnnReconfCore::for_each_window_column(int y0, int x0, int j, F&& f) const {
 void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out) {
   const unsigned k = lp_.k;
   std::fill(win_.begin(), win_.end(), int16_t{0});
-  for_each_window_column(y0, x0, j, [&](unsigned s, unsigned t, const uint8_t* src) {
+  for_each_window_column(y0, x0, j, [&](unsigned s, unsigned t, const int16_t* src) {
     const uint16_t* dst = &wdest_[s * k + t];
     for (unsigned m = 0; m < mv; ++m) win_[dst[m * kk_]] = src[m];
   });
-  // T_N CEs x ConvMACs.
+  // T_N CEs x ConvMACs, then the final chain's sum of each CE's ConvMAC outputs.
   const int16_t* bank = kbank_[ws_ & 1].data();
   for (unsigned n = 0; n < cfg_.t_n; ++n) {
     const int16_t* cf = bank + n * bank_slots_;
+    int32_t* cm = &cm_out_[static_cast<size_t>(n) * cms_];
     for (unsigned c = 0; c < cms_; ++c) {
-      out[n * cms_ + c] =
-          c < segs_ ? static_cast<int32_t>(netlists_[c].evaluate(&win_[c * cr::kSlotStride],
-                                                                 cf + c * cr::kSlotStride))
-                    : 0;
+      cm[c] = c < segs_ ? static_cast<int32_t>(netlists_[c].evaluate(&win_[c * cr::kSlotStride],
+                                                                      cf + c * cr::kSlotStride))
+                        : 0;
     }
+    int32_t sum = 0;
+    for (unsigned c = 0; c < cms_; ++c) sum += cm[c];
+    out[n] = sum;
   }
 }
 
-// The same masking as convmac_window; each CE's total in its first ConvMAC output (the sums are
-// exact in 32 bits: at most 100 products of an 8-bit value and an 8-bit coefficient).
-void CnnReconfCore::dot_window(int y0, int x0, int j, unsigned mv, int32_t* out) {
-  const unsigned k = lp_.k, tm = tm_, len = dot_len_;
-  int16_t* win = wdot_.data();
-  std::fill_n(win, len, int16_t{0});
-  for_each_window_column(y0, x0, j, [&](unsigned s, unsigned t, const uint8_t* src) {
-    int16_t* dst = win + (s * k + t) * tm;
-    for (unsigned m = 0; m < mv; ++m) dst[m] = src[m];
-  });
+namespace {
+// Dot products of int16 vectors, exact in 32 bits (at most 392 products of an 8-bit value and an
+// 8-bit coefficient): written so that the compiler vectorises them (multiply-add of int16 pairs).
+int32_t dot(const int16_t* a, const int16_t* b, size_t n) {
+  int32_t acc = 0;
+  for (size_t i = 0; i < n; ++i) acc += int32_t{a[i]} * b[i];
+  return acc;
+}
+}  // namespace
+
+// The same masking as convmac_window over the RegArray in place: window row s is line K-1-s,
+// column t (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line,
+// so a row's valid columns are one contiguous range of words in both, the coefficients d =
+// x0+K-1-j words further (the right padding). Each CE's total in out[n] (the sums are exact in
+// 32 bits: see dot).
+void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) const {
+  const int k = static_cast<int>(lp_.k), tm = static_cast<int>(tm_), line = k * tm;
+  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  const unsigned tn = cfg_.t_n, len = ra_pad_len_;
+  const int16_t* ra = this->ra();
   const int16_t* bank = kdot_[ws_ & 1].data();
-  std::fill_n(out, cfg_.t_n * cms_, int32_t{0});
-  for (unsigned n = 0; n < cfg_.t_n; ++n) {
-    const int16_t* cf = bank + static_cast<size_t>(n) * len;
-    int32_t acc = 0;
-    for (unsigned i = 0; i < len; ++i) acc += int32_t{win[i]} * cf[i];
-    out[n * cms_] = acc;
+  const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
+  const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
+  if (t_lo == 0 && t_hi == k - 1) {
+    if (s_lo == 0 && s_hi == k - 1) {  // the whole window is inside the ifmap
+      for (unsigned n = 0; n < tn; ++n) out[n] = dot(ra, bank + n * len, len);
+      return;
+    }
+    // Whole rows (d = 0): lines K-1-s_hi .. K-1-s_lo are contiguous.
+    const int off = (k - 1 - s_hi) * line;
+    const unsigned cnt = s_hi >= s_lo ? static_cast<unsigned>((s_hi - s_lo + 1) * line) : 0u;
+    for (unsigned n = 0; n < tn; ++n) out[n] = dot(ra + off, bank + n * len + off, cnt);
+    return;
+  }
+  std::fill_n(out, tn, int32_t{0});
+  if (t_lo > t_hi) return;
+  const int d = x0 + k - 1 - j, q_lo = k - 1 - t_hi;
+  const unsigned cnt = static_cast<unsigned>((t_hi - t_lo + 1) * tm);
+  for (int s = s_lo; s <= s_hi; ++s) {
+    const int l = (k - 1 - s) * line;
+    for (unsigned n = 0; n < tn; ++n)
+      out[n] += dot(ra + l + (q_lo - d) * tm, bank + n * len + l + q_lo * tm, cnt);
   }
 }
 
@@ -501,7 +547,7 @@ void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, uns
 
 void CnnReconfCore::finalize(const Token& t, const int32_t* sums) {
   // Ofmaps store: pixel-wise accumulation over the ifmap groups; the last group goes on to ReLU.
-  const unsigned tn = cfg_.t_n, mg = t.step % mgs_, ng = t.step / mgs_;
+  const unsigned tn = cfg_.t_n, mg = t.mg, ng = t.ng;
   int32_t* mem = &ofm_[(static_cast<size_t>(t.r) * wo_ + t.c) * tn];
   if (mg == 0) {
     std::memcpy(mem, sums, sizeof(int32_t) * tn);
@@ -516,31 +562,17 @@ void CnnReconfCore::finalize(const Token& t, const int32_t* sums) {
 }
 
 void CnnReconfCore::pipeline_exit(uint64_t cycle) {
-  const unsigned tn = cfg_.t_n;
-  Token& tb = ring_b_[head_b_];
-  if (tb.valid) {
-    finalize(tb, &val_b_[static_cast<size_t>(head_b_) * tn]);
-    tb.valid = false;
+  // The window issued lat_cm_ + lat_tail_ advances ago leaves the Ofmaps store and ReLU; the
+  // first window's ConvMAC outputs reach the final chain lat_cm_ advances after it was issued.
+  Token& t = ring_[head_];
+  if (t.valid) {
+    finalize(t, &vals_[static_cast<size_t>(head_) * cfg_.t_n]);
+    t.valid = false;
   }
-  // ConvMAC outputs -> final two-DSP chain -> (ring B) Ofmaps store and ReLU.
-  Token& ta = ring_a_[head_a_];
-  if (ta.valid) {
-    if (!meas_taken_) {
-      meas_taken_ = true;
-      meas_cm_ = cycle - ta.cycle;
-    }
-    const int32_t* a = &val_a_[static_cast<size_t>(head_a_) * tn * cms_];
-    int32_t* b = &val_b_[static_cast<size_t>(head_b_) * tn];
-    for (unsigned n = 0; n < tn; ++n) {
-      const int32_t* p = a + n * cms_;
-      int32_t sum = 0;
-      for (unsigned c = 0; c < cms_; ++c) sum += p[c];
-      b[n] = sum;
-    }
-    tb = ta;
-    ta.valid = false;
+  if (!meas_taken_ && first_win_taken_ && advances_ == first_win_advance_ + lat_cm_) {
+    meas_taken_ = true;
+    meas_cm_ = cycle - first_win_cycle_;
   }
-  head_b_ = head_b_ + 1 == lat_tail_ ? 0 : head_b_ + 1;
 }
 
 void CnnReconfCore::tick(uint64_t cycle) {
@@ -574,7 +606,7 @@ void CnnReconfCore::tick(uint64_t cycle) {
   if (windows_issued_ < windows_total_) {
     bool issued = false, wait = false, shifted = false, starved = false;
     // WindowValid: the RegArray holds the newest value of the next window.
-    if (shifted_ > 0 && shifted_ - 1 == window_need()) {
+    if (shifted_ > 0 && shifted_ - 1 == need_) {
       if (kbank_full_[ws_ & 1]) {
         issue_window(cycle);
         issued = true;
@@ -583,9 +615,9 @@ void CnnReconfCore::tick(uint64_t cycle) {
         ++kernel_wait_cycles;
       }
     }
-    if (!wait && windows_issued_ < windows_total_ && shifted_ <= window_need()) {
+    if (!wait && windows_issued_ < windows_total_ && shifted_ <= need_) {
       if (shifted_ < positions_) {
-        uint8_t pos[8];
+        int16_t pos[8];
         if (next_position(pos)) {
           shift(pos);
           shifted = true;
@@ -594,7 +626,7 @@ void CnnReconfCore::tick(uint64_t cycle) {
           starved = true;
         }
       } else {
-        static const uint8_t kZero[8] = {};
+        static const int16_t kZero[8] = {};
         shift(kZero);  // after the last frame: padding rows enter without input
         shifted = true;
       }
@@ -606,11 +638,12 @@ void CnnReconfCore::tick(uint64_t cycle) {
     else if (issued && !starved)
       ++hold_cycles;
   } else {
-    uint8_t pos[8];
+    int16_t pos[8];
     if (shifted_ < positions_ && next_position(pos)) ++shifted_;  // unused tail of the last frame
     ++drain_cycles;
   }
-  head_a_ = head_a_ + 1 == lat_cm_ ? 0 : head_a_ + 1;
+  head_ = head_ + 1 == ring_.size() ? 0 : head_ + 1;
+  ++advances_;
 }
 
 void CnnReconfCore::register_stats(StatsRegistry& reg, const std::string& p) const {

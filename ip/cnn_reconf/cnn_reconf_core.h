@@ -158,25 +158,24 @@ class CnnReconfCore final : public Tickable {
  private:
   struct Token {
     bool valid = false;
-    unsigned step = 0, r = 0, c = 0;
-    uint64_t cycle = 0;
+    unsigned step = 0, mg = 0, ng = 0, r = 0, c = 0;
   };
 
   void begin_layer(uint64_t cycle);
   void load_kernels();
-  bool next_position(uint8_t* dst);  // ifmap unpacker; false when no beat is available
-  void shift(const uint8_t* pos);
+  bool next_position(int16_t* dst);  // ifmap unpacker; false when no beat is available
+  void shift(const int16_t* pos);
   void issue_window(uint64_t cycle);
-  // The T_N CE totals of the window at (y0, x0), newest column j, mv ifmaps valid, into `out`
-  // (T_N x ConvMACs): through the ConvMAC slots (netlist_eval) or as dense dot products.
   // Calls f(s, t, src) for each window position (row s, column t) inside the ifmap; src points
   // at that position's T_M ifmap words in the RegArray.
   template <class F>
   void for_each_window_column(int y0, int x0, int j, F&& f) const;
+  // The T_N CE totals of the window at (y0, x0), newest column j, into `out` (T_N): through the
+  // ConvMAC slots (netlist_eval, mv ifmaps valid) or as dense dot products.
   void convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out);
-  void dot_window(int y0, int x0, int j, unsigned mv, int32_t* out);
+  void dot_window(int y0, int x0, int j, int32_t* out) const;
   void advance_window_pointer();
-  uint64_t window_need() const;
+  void update_window_need();
   void pipeline_exit(uint64_t cycle);
   void finalize(const Token& t, const int32_t* sums);
   void output_value(const uint8_t* v, unsigned r, unsigned c, unsigned ng);
@@ -197,22 +196,27 @@ class CnnReconfCore final : public Tickable {
   unsigned cms_ = 4, bank_slots_ = 0, lsbw_ = 16;  // ConvMACs per CE, bank slots per CE, LSB word
   std::vector<unsigned> bounds_;
 
-  // Ifmap unpacker.
-  AxisBeat cur_{};
+  // Ifmap unpacker: the bytes of the current beat.
+  int16_t cur_[8] = {};
   unsigned cur_left_ = 0, cur_idx_ = 0;
   uint64_t pos_in_frame_ = 0;
 
-  // RegArray (50 x 16 bit = 100 bytes for 8/4/2): word (line l, position p) at bytes
-  // (l*K + p)*T_M.
-  std::vector<uint8_t> ra_;
+  // RegArray (50 x 16 bit = 100 bytes for 8/4/2): word (line l, position p) at values
+  // (l*K + p)*T_M from ra_off_ in ra_buf_, one int16 per byte. Every line shifts by one word per
+  // position, so the whole array slides down by T_M values: ra_off_ decreases and the K*K*T_M
+  // values are copied back to the top of the buffer only when it reaches the bottom.
+  std::vector<int16_t> ra_buf_;
+  unsigned ra_off_ = 0, ra_top_ = 0, ra_len_ = 0, ra_pad_len_ = 0;  // ra_len_ = K*K*T_M
+  const int16_t* ra() const { return ra_buf_.data() + ra_off_; }
   // Line Shift Buffer: one memory of lsb_depth_ words of (K-1)*T_M bytes, one pointer.
-  std::vector<uint8_t> lsb_;
+  std::vector<int16_t> lsb_;
   unsigned lsb_depth_ = 0, lsb_ptr_ = 0, lsb_wraps_ = 0;
   uint64_t shifted_ = 0;  // positions shifted in during the layer
 
-  // Window pointer: step, output row/column; the newest column the window needs.
-  unsigned ws_ = 0, wr_ = 0, wc_ = 0;
-  uint64_t windows_total_ = 0, windows_issued_ = 0;
+  // Window pointer: step (and its ifmap/ofmap group), output row/column; need_ is the newest
+  // position the window needs (its WindowValid compares the positions shifted in with it).
+  unsigned ws_ = 0, ws_mg_ = 0, ws_ng_ = 0, wr_ = 0, wc_ = 0;
+  uint64_t windows_total_ = 0, windows_issued_ = 0, need_ = 0;
 
   // Kernels store: two banks [T_N][ConvMACs][kSlotStride] int16 in ConvMAC slot order.
   std::vector<int16_t> kbank_[2];
@@ -222,20 +226,23 @@ class CnnReconfCore final : public Tickable {
   std::vector<uint16_t> wdest_;  // window index m*K*K + s*K + t -> slot index
   std::vector<cnn_reconf::ConvMacNetlist> netlists_;
   // Dot-product evaluation (netlist_eval off). Only a CE's total, the sum of its ConvMACs, leaves
-  // the ConvMAC stage, so the window and each CE's coefficients are dense vectors in the kernel
-  // stream's order (s, t, m; m fastest) padded with zeros to dot_len_ (a multiple of 16): one
-  // contiguous copy per window column and a dot product the compiler vectorises.
-  std::vector<int16_t> wdot_;
-  std::vector<int16_t> kdot_[2];       // [T_N][dot_len_]
-  std::vector<uint16_t> kdot_dest_;    // byte of the stream block -> kdot_ index
-  unsigned dot_len_ = 0;
+  // the ConvMAC stage, so each CE's coefficients are a dense vector in the RegArray's own order
+  // (line K-1-s, word K-1-t, ifmap m), padded with zeros to ra_pad_len_ (a multiple of 16), and
+  // the coefficients of ifmaps beyond M are stored as zeros: a window inside the ifmap is one dot
+  // product over the RegArray as it stands, a border window one per valid row and column range.
+  std::vector<int16_t> kdot_[2];     // [T_N][ra_pad_len_]
+  std::vector<uint16_t> kdot_dest_;  // byte of the stream block -> kdot_ index
+  std::vector<uint8_t> kdot_m_;      // byte of the stream block -> its ifmap m in the group
 
-  // Pipeline: ConvMAC stage (lat_cm_) then final chain + Ofmaps store + ReLU (lat_tail_).
-  unsigned lat_cm_ = 0, lat_tail_ = 0, head_a_ = 0, head_b_ = 0;
-  std::vector<Token> ring_a_, ring_b_;
-  std::vector<int32_t> val_a_;  // lat_cm_ x T_N x ConvMACs outputs
-  std::vector<int32_t> val_b_;  // lat_tail_ x T_N CE outputs
-  std::vector<int16_t> win_;  // ConvMACs x kSlotStride window operands
+  // Pipeline: ConvMAC stage (lat_cm_) then final chain + Ofmaps store + ReLU (lat_tail_). Both
+  // advance together, so a window is one token in a ring of lat_cm_ + lat_tail_ slots with the
+  // T_N CE totals (the final chain's sum of the ConvMAC outputs).
+  unsigned lat_cm_ = 0, lat_tail_ = 0, head_ = 0;
+  uint64_t advances_ = 0, first_win_advance_ = 0;
+  std::vector<Token> ring_;
+  std::vector<int32_t> vals_;  // (lat_cm_ + lat_tail_) x T_N CE totals
+  std::vector<int16_t> win_;   // ConvMACs x kSlotStride window operands
+  std::vector<int32_t> cm_out_;  // netlist evaluation: T_N x ConvMACs outputs
   uint64_t meas_cm_ = 0, first_win_cycle_ = 0;
   bool meas_taken_ = false, first_win_taken_ = false;
 
