@@ -478,6 +478,19 @@ int32_t dot(const int16_t* a, const int16_t* b, size_t n) {
   for (size_t i = 0; i < n; ++i) acc += int32_t{a[i]} * b[i];
   return acc;
 }
+// out[n] = dot(win, coef + n * stride, len) for the T_N CEs; on x86-64 also compiled for AVX2
+// and AVX-512 and chosen when the program starts (the binary stays portable).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void ce_dots(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn, int32_t* out) {
+  for (unsigned n = 0; n < tn; ++n) {
+    const int16_t* c = coef + n * stride;
+    int32_t acc = 0;
+    for (size_t i = 0; i < len; ++i) acc += int32_t{win[i]} * c[i];
+    out[n] = acc;
+  }
+}
 }  // namespace
 
 // The same masking as convmac_window over the RegArray in place: window row s is line K-1-s,
@@ -495,13 +508,13 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) const {
   const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
   if (t_lo == 0 && t_hi == k - 1) {
     if (s_lo == 0 && s_hi == k - 1) {  // the whole window is inside the ifmap
-      for (unsigned n = 0; n < tn; ++n) out[n] = dot(ra, bank + n * len, len);
+      ce_dots(ra, bank, len, len, tn, out);
       return;
     }
     // Whole rows (d = 0): lines K-1-s_hi .. K-1-s_lo are contiguous.
     const int off = (k - 1 - s_hi) * line;
     const unsigned cnt = s_hi >= s_lo ? static_cast<unsigned>((s_hi - s_lo + 1) * line) : 0u;
-    for (unsigned n = 0; n < tn; ++n) out[n] = dot(ra + off, bank + n * len + off, cnt);
+    ce_dots(ra + off, bank + off, len, cnt, tn, out);
     return;
   }
   std::fill_n(out, tn, int32_t{0});
