@@ -456,42 +456,59 @@ void StereoCore::fetch_stage(uint8_t left, uint8_t right) {
   }
 }
 
+namespace {
+// The sums of dissimilarities() over a W x W window for dr levels: window position i has the
+// candidate pixels cand[i][dd], the weight wp[i] of the reference window and the memoised costs
+// mc[i][dd]; the levels are the inner loop, so that the compiler vectorises it. On x86-64 also
+// compiled for AVX2 and AVX-512, chosen when the program starts (the binary stays portable).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void window_sums(const uint8_t* const* cand, const uint8_t* const* mc_bytes, const uint8_t* wp,
+                 const uint8_t* centre, unsigned n_pos, unsigned dr, uint32_t* num, uint32_t* den) {
+  uint16_t mc[256];
+  std::fill_n(num, dr, uint32_t{0});
+  std::fill_n(den, dr, uint32_t{0});
+  for (unsigned i = 0; i < n_pos; ++i) {
+    const uint8_t* cd = cand[i];
+    std::memcpy(mc, mc_bytes[i], 2 * dr);
+    // 16-bit lanes where the values fit (weights <= 16, their product <= 256, MC < 2^16),
+    // widened to 32 bits for the products with MC and the sums.
+    const uint16_t w = wp[i];
+    for (unsigned dd = 0; dd < dr; ++dd) {
+      const auto diff = static_cast<int16_t>(int16_t{cd[dd]} - int16_t{centre[dd]});
+      const auto a = static_cast<uint16_t>(diff < 0 ? -diff : diff);
+      // weight_code_ (Figure 3.9(a)) as thresholds on |diff|; checked at construction.
+      using U = uint16_t;
+      const auto wq = static_cast<U>(16 - 4 * U(a >= 4) - 4 * U(a >= 8) - 4 * U(a >= 16) -
+                                     2 * U(a >= 32) - U(a >= 48) - U(a >= 64));
+      const uint16_t ww = static_cast<uint16_t>(wq * w);  // w(Q,C) x w(P,R)
+      num[dd] += uint32_t{ww} * mc[dd];                     // w(Q,C) x w(P,R) x MC
+      den[dd] += ww;
+    }
+  }
+}
+}  // namespace
+
 // The dissimilarity of every disparity level of the current pixel, computed together when the
 // first partition runs (the buffers do not change during an iteration, so each partition
-// selects from the same values the hardware computes in its own cycle). The levels are the
-// inner loop, so that the compiler vectorises it: the candidate pixels, their window centres
-// and the memoised costs of one window position are contiguous across levels.
+// selects from the same values the hardware computes in its own cycle). The candidate pixels,
+// their window centres and the memoised costs of one window position are contiguous across
+// levels (window_sums).
 void StereoCore::dissimilarities() {
-  using Acc = uint32_t;
   const uint64_t int_mask = (1ull << int_bits_) - 1;
   const uint64_t fix_mask = (1ull << (int_bits_ + frac_bits_)) - 1;
   const unsigned dr = dr_;
-  Acc num[256], den[256];
-  uint8_t centre[256];
-  uint16_t mc[256];
-  std::memcpy(centre, wb_r_.at(s_, s_ + dmin_), dr);
-  std::fill_n(num, dr, Acc{0});
-  std::fill_n(den, dr, Acc{0});
-  for (unsigned r = 0; r < w_; ++r) {
-    for (unsigned c = 0; c < w_; ++c) {
-      const uint8_t* cand = wb_r_.at(r, c + dmin_);  // cand[dd]: column dmin + dd + c
-      std::memcpy(mc, mc_l_.at(r, c) + costs_off_, 2 * dr);
-      // 16-bit lanes where the values fit (weights <= 16, their product <= 256, MC < 2^16),
-      // widened to 32 bits for the products with MC and the sums.
-      const uint16_t wp = w_ref_[r * w_ + c];
-      for (unsigned dd = 0; dd < dr; ++dd) {
-        const auto diff = static_cast<int16_t>(int16_t{cand[dd]} - int16_t{centre[dd]});
-        const auto a = static_cast<uint16_t>(diff < 0 ? -diff : diff);
-        // weight_code_ (Figure 3.9(a)) as thresholds on |diff|; checked at construction.
-        using U = uint16_t;
-        const auto wq = static_cast<U>(16 - 4 * U(a >= 4) - 4 * U(a >= 8) - 4 * U(a >= 16) -
-                                       2 * U(a >= 32) - U(a >= 48) - U(a >= 64));
-        const uint16_t ww = static_cast<uint16_t>(wq * wp);  // w(Q,C) x w(P,R)
-        num[dd] += Acc{ww} * mc[dd];                         // w(Q,C) x w(P,R) x MC
-        den[dd] += ww;
-      }
+  uint32_t num[256], den[256];
+  const uint8_t* cand[15 * 15];
+  const uint8_t* mc[15 * 15];
+  unsigned i = 0;
+  for (unsigned r = 0; r < w_; ++r)
+    for (unsigned c = 0; c < w_; ++c, ++i) {
+      cand[i] = wb_r_.at(r, c + dmin_);  // cand[dd]: column dmin + dd + c
+      mc[i] = mc_l_.at(r, c) + costs_off_;
     }
-  }
+  window_sums(cand, mc, w_ref_.data(), wb_r_.at(s_, s_ + dmin_), w_ * w_, dr, num, den);
   for (unsigned dd = 0; dd < dr; ++dd) {
     over_[dd] = num[dd] > int_mask;
     // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den): truncating, F fractional bits.

@@ -1,6 +1,7 @@
 #include "ip/stereo_refine/stereo_refine_core.h"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 #include "platform/sim/stats.h"
@@ -8,6 +9,49 @@
 namespace zvp {
 
 using namespace stereo_pp_regs;
+
+namespace {
+constexpr unsigned kLanes = 64;  // columns per pass of the median network
+
+// Batcher's odd-even merge sort of 32 wires, reduced to the comparators wire 12 (the 13th
+// smallest) depends on; 25 values and 7 wires at 255 give the median of the 25.
+std::vector<uint8_t> median25_network() {
+  std::vector<std::pair<unsigned, unsigned>> net;
+  const unsigned n = 32;
+  for (unsigned p = 1; p < n; p <<= 1)
+    for (unsigned k = p; k >= 1; k >>= 1)
+      for (unsigned j = k % p; j + k < n; j += 2 * k)
+        for (unsigned i = 0; i < k && i + j + k < n; ++i)
+          if ((i + j) / (2 * p) == (i + j + k) / (2 * p)) net.emplace_back(i + j, i + j + k);
+  bool need[32] = {};
+  need[12] = true;
+  std::vector<uint8_t> out;
+  for (size_t q = net.size(); q-- > 0;) {
+    const auto [a, b] = net[q];
+    if (!need[a] && !need[b]) continue;
+    need[a] = need[b] = true;
+    out.insert(out.begin(), {static_cast<uint8_t>(a), static_cast<uint8_t>(b)});
+  }
+  return out;
+}
+
+// The comparators in order on kLanes columns at once: wire a takes the minimum, b the maximum.
+// On x86-64 also compiled for AVX2 and AVX-512, chosen when the program starts.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+void median25_lanes(uint8_t (*x)[kLanes], const uint8_t* net, size_t comparators) {
+  for (size_t q = 0; q < comparators; ++q) {
+    uint8_t* a = x[net[2 * q]];
+    uint8_t* b = x[net[2 * q + 1]];
+    for (unsigned c = 0; c < kLanes; ++c) {
+      const uint8_t lo = std::min(a[c], b[c]), hi = std::max(a[c], b[c]);
+      a[c] = lo;
+      b[c] = hi;
+    }
+  }
+}
+}  // namespace
 
 void StereoRefineConfig::validate() const {
   if (width < 5 || width > 8192)
@@ -31,6 +75,9 @@ StereoRefineCore::StereoRefineCore(const StereoRefineConfig& cfg, AxisFifo& s_ax
   best_.assign(cfg_.width, ~0u);
   words_.assign(cfg_.width, 0);
   ready_at_.assign(cfg_.height, kNever);
+  med_row_.assign(cfg_.width, 0);
+  med_pad_.assign(5 * (cfg_.width + 4 + kLanes), 0);
+  med_net_ = median25_network();
   RegDef ctrl;
   ctrl.name = "CTRL";
   ctrl.rw_mask = kCtrlAutoRestart;
@@ -79,28 +126,32 @@ void StereoRefineCore::check_and_fill(uint8_t* row) {
   }
 }
 
-uint8_t StereoRefineCore::median_at(unsigned r, unsigned c) const {
-  const int m = static_cast<int>(cfg_.width), n = static_cast<int>(cfg_.height);
-  uint8_t v[25];
-  int k = 0;
+uint8_t StereoRefineCore::median_at(unsigned r, unsigned c) {
+  if (r != med_of_) median_row(r);
+  return med_row_[c];
+}
+
+// The 5x5 medians of output row r: for each column, the 13th smallest of the 25 values
+// (replicated borders), through the sorting network on lanes of kLanes columns.
+void StereoRefineCore::median_row(unsigned r) {
+  const unsigned m = cfg_.width, n = cfg_.height, stride = m + 4 + kLanes;
   for (int dy = -2; dy <= 2; ++dy) {
-    const int rr = std::min(std::max(static_cast<int>(r) + dy, 0), n - 1);
+    const int rr = std::min(std::max(static_cast<int>(r) + dy, 0), static_cast<int>(n) - 1);
     const uint8_t* p = row_ptr(static_cast<unsigned>(rr));
-    for (int dx = -2; dx <= 2; ++dx) v[k++] = p[std::min(std::max(static_cast<int>(c) + dx, 0), m - 1)];
+    uint8_t* q = &med_pad_[static_cast<size_t>(dy + 2) * stride];
+    q[0] = q[1] = p[0];
+    std::memcpy(q + 2, p, m);
+    q[m + 2] = q[m + 3] = p[m - 1];
   }
-  // The 13th smallest of the 25, bit-serially from the most significant bit: the values still
-  // in the running agree with the result on the bits decided so far; `rank` of them are below it.
-  uint8_t alive[25];
-  std::fill_n(alive, 25, uint8_t{1});
-  unsigned rank = 12, result = 0;
-  for (int bit = 7; bit >= 0; --bit) {
-    unsigned zeros = 0;
-    for (int i = 0; i < 25; ++i) zeros += alive[i] & ~(v[i] >> bit) & 1u;
-    const unsigned keep = rank < zeros ? 0u : 1u;
-    if (keep) rank -= zeros, result |= 1u << bit;
-    for (int i = 0; i < 25; ++i) alive[i] &= ((v[i] >> bit) & 1u) == keep;
+  uint8_t x[32][kLanes];
+  for (unsigned i = 25; i < 32; ++i) std::memset(x[i], 255, kLanes);  // above every value
+  for (unsigned c0 = 0; c0 < m; c0 += kLanes) {
+    for (unsigned i = 0; i < 25; ++i)  // value (dy, dx) of column c: padded row dy, c + dx
+      std::memcpy(x[i], &med_pad_[static_cast<size_t>(i / 5) * stride + c0 + i % 5], kLanes);
+    median25_lanes(x, med_net_.data(), med_net_.size() / 2);
+    std::memcpy(&med_row_[c0], x[12], std::min(kLanes, m - c0));
   }
-  return static_cast<uint8_t>(result);
+  med_of_ = r;
 }
 
 void StereoRefineCore::tick(uint64_t cycle) {
@@ -109,6 +160,7 @@ void StereoRefineCore::tick(uint64_t cycle) {
     start_pending_ = false;
     running_ = true;
     in_row_ = in_col_ = out_row_ = out_col_ = 0;
+    med_of_ = ~0u;
     std::fill(ready_at_.begin(), ready_at_.end(), kNever);
     std::fill(hits_.begin(), hits_.end(), 0);
     std::fill(best_.begin(), best_.end(), ~0u);

@@ -62,7 +62,8 @@ class StereoRefineCore final : public Tickable {
 
  private:
   void check_and_fill(uint8_t* row);
-  uint8_t median_at(unsigned r, unsigned c) const;
+  uint8_t median_at(unsigned r, unsigned c);
+  void median_row(unsigned r);
   const uint8_t* row_ptr(unsigned r) const {
     return &rows_[static_cast<size_t>(r % cfg_.row_slots) * cfg_.width];
   }
@@ -75,6 +76,13 @@ class StereoRefineCore final : public Tickable {
   std::vector<uint8_t> hits_;
   std::vector<uint32_t> best_, words_;  // keep_best: minimum word per candidate, the row's words
   std::vector<uint64_t> ready_at_;  // per row: cycle from which the filled row is usable
+  // Simulation shortcut (results and timing unchanged): the medians of an output row are
+  // computed together when its first pixel leaves (its five filled rows are ready and stay in
+  // their slots until the row is done), as a sorting network over all columns at once.
+  std::vector<uint8_t> med_row_;    // medians of output row med_of_
+  unsigned med_of_ = ~0u;
+  std::vector<uint8_t> med_pad_;    // the five rows, borders replicated, 2 + width + 2 + 64 each
+  std::vector<uint8_t> med_net_;    // comparators (lower, upper wire) of the network
   bool start_pending_ = false, running_ = false;
   unsigned in_row_ = 0, in_col_ = 0, out_row_ = 0, out_col_ = 0;
   uint64_t fill_free_ = 0;  // cycle the check+fill stage is free again

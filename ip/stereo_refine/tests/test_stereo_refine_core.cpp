@@ -69,6 +69,23 @@ TEST(StereoRefineCore, BitExactWithGoldenRefinement) {
   }
 }
 
+// The median over the whole byte range: large values (no uniqueness collisions: every pixel
+// claims its own candidate d = 0, or none) and rows wider than one pass of the median.
+TEST(StereoRefineCore, MedianOverTheByteRange) {
+  const unsigned w = 150, h = 12;
+  std::mt19937 rng(7);
+  std::vector<uint8_t> d(static_cast<size_t>(w) * h);
+  for (unsigned r = 0; r < h; ++r)
+    for (unsigned c = 0; c < w; ++c) d[r * w + c] = rng() % 3 ? static_cast<uint8_t>(c + 1 + rng() % 100) : 0;
+  for (auto& x : d)
+    if (x == kStereoInvalid) x = 254;
+  const auto ref = stereo_refine(d, w, h);
+  EXPECT_EQ(run_core(w, h, d, 1).out, ref);
+  unsigned big = 0;
+  for (uint8_t v : ref) big += v > 128;
+  EXPECT_GT(big, ref.size() / 10);
+}
+
 TEST(StereoRefineCore, KeepBestBitExactWithGoldenRefinement) {
   StereoRefineOptions best;
   best.uniqueness = StereoUniqueness::kKeepBest;
