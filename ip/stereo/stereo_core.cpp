@@ -62,19 +62,6 @@ inline unsigned sad(const uint8_t* a, const uint8_t* b, unsigned n) {
   return sum;
 }
 
-// floor(x / y), y > 0: below 2^53 both are exact doubles and the rounded double quotient is
-// within one of the floor, which one correction step then reaches.
-inline uint64_t floor_div(uint64_t x, uint64_t y) {
-  constexpr uint64_t kExact = 1ull << 53;
-  if (x >= kExact || y >= kExact) return x / y;
-  uint64_t q = static_cast<uint64_t>(static_cast<double>(x) / static_cast<double>(y));
-  if (q * y > x)
-    --q;
-  else if ((q + 1) * y <= x)
-    ++q;
-  return q;
-}
-
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("stereo: " + what); }
 
 }  // namespace
@@ -457,23 +444,26 @@ void StereoCore::fetch_stage(uint8_t left, uint8_t right) {
 }
 
 namespace {
-// The sums of dissimilarities() over a W x W window for dr levels: window position i has the
-// candidate pixels cand[i][dd], the weight wp[i] of the reference window and the memoised costs
-// mc[i][dd]; the levels are the inner loop, so that the compiler vectorises it. On x86-64 also
-// compiled for AVX2 and AVX-512, chosen when the program starts (the binary stays portable).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-void window_sums(const uint8_t* const* cand, const uint8_t* const* mc_bytes, const uint8_t* wp,
-                 const uint8_t* centre, unsigned n_pos, unsigned dr, uint32_t* num, uint32_t* den) {
+// The dissimilarities of dr levels over a W x W window: window position i has the candidate
+// pixels cand[i][dd], the weight wp[i] of the reference window and the memoised costs
+// mc[i][dd]; the levels are the inner loop, so that the compiler vectorises it (DR: dr known
+// at compile time, the sums then stay in registers).
+template <unsigned DR>
+__attribute__((always_inline)) inline void window_diss_body(const uint8_t* const* cand, const uint8_t* const* mc_bytes,
+                                                            const uint8_t* wp, const uint8_t* centre, unsigned n_pos,
+                                                            unsigned dr_rt, const uint64_t* masks, uint64_t* diss,
+                                                            bool* over) {
+  const unsigned dr = DR ? DR : dr_rt;
+  uint32_t num[256];
+  uint16_t den[256];  // at most 15 x 15 x 256
   uint16_t mc[256];
   std::fill_n(num, dr, uint32_t{0});
-  std::fill_n(den, dr, uint32_t{0});
+  std::fill_n(den, dr, uint16_t{0});
   for (unsigned i = 0; i < n_pos; ++i) {
     const uint8_t* cd = cand[i];
     std::memcpy(mc, mc_bytes[i], 2 * dr);
     // 16-bit lanes where the values fit (weights <= 16, their product <= 256, MC < 2^16),
-    // widened to 32 bits for the products with MC and the sums.
+    // widened to 32 bits for the products with MC.
     const uint16_t w = wp[i];
     for (unsigned dd = 0; dd < dr; ++dd) {
       const auto diff = static_cast<int16_t>(int16_t{cd[dd]} - int16_t{centre[dd]});
@@ -484,9 +474,39 @@ void window_sums(const uint8_t* const* cand, const uint8_t* const* mc_bytes, con
                                      2 * U(a >= 32) - U(a >= 48) - U(a >= 64));
       const uint16_t ww = static_cast<uint16_t>(wq * w);  // w(Q,C) x w(P,R)
       num[dd] += uint32_t{ww} * mc[dd];                     // w(Q,C) x w(P,R) x MC
-      den[dd] += ww;
+      den[dd] = static_cast<uint16_t>(den[dd] + ww);
     }
   }
+  // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den), truncating, F fractional bits: the raw
+  // quotient ((num' << F) << F) / (den' << F) is floor(x / den') with x = num' << F (num',
+  // den': the integer bits), x below 2^43 (F <= 11). x and den' are exact doubles, and below
+  // 2^53 the rounding error of the double quotient (at most x / den' / 2^53) is less than 1 /
+  // den', the least distance of x / den' to a larger integer: truncating it is the floor.
+  const uint64_t int_mask = masks[0], fix_mask = masks[1];
+  const double scale = static_cast<double>(masks[2]);
+  for (unsigned dd = 0; dd < dr; ++dd) {
+    over[dd] = num[dd] > int_mask;
+    const auto x = static_cast<uint32_t>(num[dd] & int_mask);
+    const auto y = static_cast<uint32_t>(den[dd] & int_mask);
+    const double q = static_cast<double>(x) * scale / static_cast<double>(y ? y : 1u);
+    diss[dd] = y ? static_cast<uint64_t>(q) & fix_mask : fix_mask;
+  }
+}
+
+// On x86-64 also compiled for AVX2 and AVX-512, chosen when the program starts (the binary
+// stays portable).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ZVP_STEREO_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define ZVP_STEREO_CLONES
+#endif
+ZVP_STEREO_CLONES void window_diss(const uint8_t* const* cand, const uint8_t* const* mc, const uint8_t* wp,
+                                   const uint8_t* centre, unsigned n_pos, unsigned dr, const uint64_t* masks,
+                                   uint64_t* diss, bool* over) {
+  if (dr == 32)
+    window_diss_body<32>(cand, mc, wp, centre, n_pos, dr, masks, diss, over);
+  else
+    window_diss_body<0>(cand, mc, wp, centre, n_pos, dr, masks, diss, over);
 }
 }  // namespace
 
@@ -494,12 +514,9 @@ void window_sums(const uint8_t* const* cand, const uint8_t* const* mc_bytes, con
 // first partition runs (the buffers do not change during an iteration, so each partition
 // selects from the same values the hardware computes in its own cycle). The candidate pixels,
 // their window centres and the memoised costs of one window position are contiguous across
-// levels (window_sums).
+// levels (window_diss).
 void StereoCore::dissimilarities() {
-  const uint64_t int_mask = (1ull << int_bits_) - 1;
-  const uint64_t fix_mask = (1ull << (int_bits_ + frac_bits_)) - 1;
-  const unsigned dr = dr_;
-  uint32_t num[256], den[256];
+  const uint64_t masks[3] = {(1ull << int_bits_) - 1, (1ull << (int_bits_ + frac_bits_)) - 1, 1ull << frac_bits_};
   const uint8_t* cand[15 * 15];
   const uint8_t* mc[15 * 15];
   unsigned i = 0;
@@ -508,14 +525,7 @@ void StereoCore::dissimilarities() {
       cand[i] = wb_r_.at(r, c + dmin_);  // cand[dd]: column dmin + dd + c
       mc[i] = mc_l_.at(r, c) + costs_off_;
     }
-  window_sums(cand, mc, w_ref_.data(), wb_r_.at(s_, s_ + dmin_), w_ * w_, dr, num, den);
-  for (unsigned dd = 0; dd < dr; ++dd) {
-    over_[dd] = num[dd] > int_mask;
-    // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den): truncating, F fractional bits.
-    const uint64_t v_num = (uint64_t(num[dd]) & int_mask) << frac_bits_;
-    const uint64_t v_den = (uint64_t(den[dd]) & int_mask) << frac_bits_;
-    diss_[dd] = v_den ? floor_div(v_num << frac_bits_, v_den) & fix_mask : fix_mask;
-  }
+  window_diss(cand, mc, w_ref_.data(), wb_r_.at(s_, s_ + dmin_), w_ * w_, dr_, masks, diss_, over_);
 }
 
 void StereoCore::compute_partition(unsigned k) {
