@@ -62,6 +62,14 @@ inline unsigned sad(const uint8_t* a, const uint8_t* b, unsigned n) {
   return sum;
 }
 
+// Kernels marked so are also compiled for AVX2 and AVX-512 on x86-64 and chosen when the program
+// starts (the binary stays portable).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ZVP_STEREO_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define ZVP_STEREO_CLONES
+#endif
+
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("stereo: " + what); }
 
 }  // namespace
@@ -233,6 +241,8 @@ StereoCore::StereoCore(const StereoCoreConfig& cfg, AxisFifo& s_axis_left, AxisF
   // Regions of Figure 3.3 in window coordinates: register (r, c) holds the pixel sT - r rows
   // and sT - c columns from the centre, so r > sT is north and c > sT is west.
   region_.assign(wt_ * wt_, 6);
+  const unsigned lanes = wt_ * wt_ <= 32 ? 32 : 256;  // of census_vector
+  region_masks_.assign(6 * lanes, 0);
   for (unsigned r = 0; r < wt_; ++r)
     for (unsigned c = 0; c < wt_; ++c) {
       uint8_t g;
@@ -247,6 +257,7 @@ StereoCore::StereoCore(const StereoCoreConfig& cfg, AxisFifo& s_axis_left, AxisF
       else
         g = c > st_ ? 4 : 5;  // SW, SE
       region_[r * wt_ + c] = g;
+      if (g < 6) region_masks_[g * lanes + r * wt_ + c] = 1;
     }
 
   rec_l_.assign(elem_l_, 0);
@@ -398,10 +409,51 @@ void StereoCore::tick(uint64_t cycle) {
   if (iter_ == total_iters_) end_frame(cycle);
 }
 
+namespace {
+// Transformation of a WT x WT window (wt2 = WT*WT pixels px, row-major from register (0, 0),
+// zero-padded to N) with the census elements of Figure 3.9(a) as thresholds on |pixel - centre|
+// (the same values as the table, checked at construction) and the region counts as sums over
+// per-region masks (zero beyond wt2), over N lanes so that the compiler vectorises both.
+template <unsigned N>
+__attribute__((always_inline)) inline void census_body(const uint8_t* px, unsigned wt2, const uint8_t* region_masks,
+                                                       uint8_t* vec) {
+  const int16_t centre = px[wt2 / 2];
+  uint8_t code[N], ge[N];
+  for (unsigned k = 0; k < N; ++k) {
+    const auto diff = static_cast<int16_t>(int16_t{px[k]} - centre);
+    const auto a = static_cast<uint16_t>(diff < 0 ? -diff : diff);
+    using U = uint16_t;
+    const auto mag = static_cast<int16_t>(16 - 4 * U(a >= 4) - 4 * U(a >= 8) - 4 * U(a >= 16) - 2 * U(a >= 32) -
+                                          U(a >= 48) - U(a >= 64));
+    code[k] = static_cast<uint8_t>(16 + (diff >= 0 ? mag : -mag));
+    ge[k] = diff >= 0;
+  }
+  std::memcpy(vec, code, wt2);
+  for (unsigned g = 0; g < 6; ++g) {
+    const uint8_t* mask = region_masks + g * N;
+    uint8_t n = 0;  // at most 56 (WT = 15)
+    for (unsigned k = 0; k < N; ++k) n = static_cast<uint8_t>(n + (ge[k] & mask[k]));
+    vec[wt2 + g] = n;
+  }
+}
+ZVP_STEREO_CLONES void census_vector(const uint8_t* px, unsigned wt2, const uint8_t* region_masks, uint8_t* vec) {
+  if (wt2 <= 32)
+    census_body<32>(px, wt2, region_masks, vec);
+  else
+    census_body<256>(px, wt2, region_masks, vec);
+}
+}  // namespace
+
 void StereoCore::transform(const StereoWindowBuffer& win, bool in_frame, uint8_t* vec) const {
   std::memset(vec, 0, vec_bytes_);
   if (!in_frame) {
     std::memset(vec, 16, wt_ * wt_);
+    return;
+  }
+  if (fast_ok_) {
+    uint8_t px[256] = {};
+    for (unsigned r = 0; r < wt_; ++r) std::memcpy(px + r * wt_, win.at(r, 0), wt_);
+    census_vector(px, wt_ * wt_, region_masks_.data(), vec);
     return;
   }
   const int centre = *win.at(st_, st_);
@@ -493,13 +545,6 @@ __attribute__((always_inline)) inline void window_diss_body(const uint8_t* const
   }
 }
 
-// On x86-64 also compiled for AVX2 and AVX-512, chosen when the program starts (the binary
-// stays portable).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define ZVP_STEREO_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ZVP_STEREO_CLONES
-#endif
 ZVP_STEREO_CLONES void window_diss(const uint8_t* const* cand, const uint8_t* const* mc, const uint8_t* wp,
                                    const uint8_t* centre, unsigned n_pos, unsigned dr, const uint64_t* masks,
                                    uint64_t* diss, bool* over) {

@@ -171,6 +171,7 @@ class StereoCore final : public Tickable {
   ShiftCode shift_[17];           // by weight code
   ShiftCode shift_by_diff_[256];  // ComputeWeights and its shift code by |pixel - centre|
   std::vector<uint8_t> region_;   // AV region of each window register, 6 = centre
+  std::vector<uint8_t> region_masks_;  // [6][32 or 256]: 1 where a register is in the region
 
   // Loop state.
   bool start_pending_ = false, running_ = false, done_ = false;

@@ -187,7 +187,8 @@ TEST_P(StereoCoreExact, RandomPairMatchesGolden) {
 INSTANTIATE_TEST_SUITE_P(Configs, StereoCoreExact,
                          ::testing::Values(ExactCase{3, 3, 0, 7, 1}, ExactCase{5, 5, 0, 15, 2},
                                            ExactCase{5, 3, 2, 9, 4}, ExactCase{7, 5, 0, 11, 3},
-                                           ExactCase{3, 7, 1, 8, 8}, ExactCase{9, 9, 0, 5, 6}));
+                                           ExactCase{3, 7, 1, 8, 8}, ExactCase{9, 9, 0, 5, 6},
+                                           ExactCase{5, 5, 0, 31, 8}));
 
 // The scored stream (keep_best uniqueness check): disparity | minD << 8 equals the golden
 // disparity and score, on a Tsukuba crop and with the wrapping 21-bit numerator of Figure 3.12.
