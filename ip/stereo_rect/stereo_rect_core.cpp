@@ -91,17 +91,19 @@ void StereoRectCore::tick(uint64_t) {
       const RectifyLutEntry& e = map_.entries[out_i_];
       unsigned v = 0;
       if (e.inside) {
+        // Neighbour k at raw index offset + {0, 1, w, w + 1}: row and column of the first from
+        // one (floor) division, the others by stepping.
         const int64_t w = w_;
-        const int64_t off[4] = {0, 1, w, w + 1};
+        const int64_t r0 = e.offset >= 0 ? e.offset / w : -((w - 1 - e.offset) / w);
+        const int64_t c0 = e.offset - r0 * w;
+        const bool wrap = c0 + 1 == w;  // the right neighbour starts the next row
+        const int64_t row[4] = {r0, wrap ? r0 + 1 : r0, r0 + 1, wrap ? r0 + 2 : r0 + 1};
+        const int64_t col[4] = {c0, wrap ? 0 : c0 + 1, c0, wrap ? 0 : c0 + 1};
         unsigned p[4];
-        for (int k = 0; k < 4; ++k) {
-          p[k] = 0;
-          if (e.inside & (1u << k)) {
-            const int64_t idx = e.offset + off[k];
-            const int64_t row = idx / w, col = idx % w;
-            p[k] = line_[static_cast<size_t>(row % cfg_.line_rows) * w_ + col];
-          }
-        }
+        for (int k = 0; k < 4; ++k)
+          p[k] = (e.inside & (1u << k))
+                     ? line_[static_cast<size_t>(row[k] % cfg_.line_rows) * w_ + static_cast<size_t>(col[k])]
+                     : 0u;
         const unsigned fc = e.frac_col, fr = e.frac_row;
         const unsigned top = p[0] * (256 - fc) + p[1] * fc;
         const unsigned bot = p[2] * (256 - fc) + p[3] * fc;
