@@ -21,6 +21,22 @@ namespace {
 constexpr unsigned kOfmapsStoreLatency = 2;  // partial-sum memory read + accumulator DSP
 constexpr unsigned kReluLatency = 1;         // ReLU + quantization register
 unsigned ceil_div(uint64_t a, uint64_t b) { return static_cast<unsigned>((a + b - 1) / b); }
+// One RegArray word of T_M = 1, 2, 4 or 8 values, as fixed-size copies.
+inline void copy_word(int16_t* dst, const int16_t* src, unsigned tm) {
+  switch (tm) {
+    case 8:
+      std::memcpy(dst, src, 16);
+      break;
+    case 4:
+      std::memcpy(dst, src, 8);
+      break;
+    case 2:
+      std::memcpy(dst, src, 4);
+      break;
+    default:
+      *dst = *src;
+  }
+}
 }  // namespace
 
 // ---- configuration ----
@@ -338,8 +354,9 @@ bool CnnReconfCore::next_position(int16_t* dst) {
     cur_left_ = ppb_;
     cur_idx_ = 0;
   }
-  // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group.
-  std::memcpy(dst, cur_ + cur_idx_ * tm_, tm_ * sizeof(int16_t));
+  // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group (eight
+  // values copied, the T_M of them used; cur_ is padded).
+  std::memcpy(dst, cur_ + cur_idx_ * tm_, 8 * sizeof(int16_t));
   ++cur_idx_;
   --cur_left_;
   if (++pos_in_frame_ == frame_) {  // a frame ends with its own (possibly partial) beat
@@ -363,13 +380,18 @@ void CnnReconfCore::shift(const int16_t* pos) {
     // One read and one write at the pointer: the word read was written W-K shifts ago. The line
     // outputs, concatenated, are the write word; slice l-1 of the read word enters line l.
     int16_t* word = &lsb_[static_cast<size_t>(lsb_ptr_) * lsbw_];
-    for (unsigned l = 1; l < k; ++l) std::swap_ranges(ra + l * line, ra + l * line + tm, word + (l - 1) * tm);
+    for (unsigned l = 1; l < k; ++l) {
+      int16_t tmp[8];
+      copy_word(tmp, ra + l * line, tm);
+      copy_word(ra + l * line, word + (l - 1) * tm, tm);
+      copy_word(word + (l - 1) * tm, tmp, tm);
+    }
     if (++lsb_ptr_ == lsb_depth_) {
       lsb_ptr_ = 0;
       ++lsb_wraps_;
     }
   }  // W = K: the lines follow each other directly
-  std::memcpy(ra, pos, tm * sizeof(int16_t));
+  copy_word(ra, pos, tm);
   ++shifted_;
 }
 
@@ -479,17 +501,31 @@ int32_t dot(const int16_t* a, const int16_t* b, size_t n) {
   return acc;
 }
 // out[n] = dot(win, coef + n * stride, len) for the T_N CEs; on x86-64 also compiled for AVX2
-// and AVX-512 and chosen when the program starts (the binary stays portable).
+// and AVX-512 and chosen when the program starts (the binary stays portable). Padded: len is a
+// multiple of 16 (no scalar tail).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define ZVP_CE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define ZVP_CE_CLONES
 #endif
-void ce_dots(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn, int32_t* out) {
+template <bool kPadded>
+__attribute__((always_inline)) inline void ce_dots_body(const int16_t* win, const int16_t* coef, size_t stride,
+                                                        size_t len, unsigned tn, int32_t* out) {
+  if (kPadded && len % 16 != 0) __builtin_unreachable();
   for (unsigned n = 0; n < tn; ++n) {
     const int16_t* c = coef + n * stride;
     int32_t acc = 0;
     for (size_t i = 0; i < len; ++i) acc += int32_t{win[i]} * c[i];
     out[n] = acc;
   }
+}
+ZVP_CE_CLONES void ce_dots(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn,
+                           int32_t* out) {
+  ce_dots_body<false>(win, coef, stride, len, tn, out);
+}
+ZVP_CE_CLONES void ce_dots_padded(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn,
+                                  int32_t* out) {
+  ce_dots_body<true>(win, coef, stride, len, tn, out);
 }
 }  // namespace
 
@@ -508,7 +544,7 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) const {
   const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
   if (t_lo == 0 && t_hi == k - 1) {
     if (s_lo == 0 && s_hi == k - 1) {  // the whole window is inside the ifmap
-      ce_dots(ra, bank, len, len, tn, out);
+      ce_dots_padded(ra, bank, len, len, tn, out);
       return;
     }
     // Whole rows (d = 0): lines K-1-s_hi .. K-1-s_lo are contiguous.

@@ -196,8 +196,8 @@ class CnnReconfCore final : public Tickable {
   unsigned cms_ = 4, bank_slots_ = 0, lsbw_ = 16;  // ConvMACs per CE, bank slots per CE, LSB word
   std::vector<unsigned> bounds_;
 
-  // Ifmap unpacker: the bytes of the current beat.
-  int16_t cur_[8] = {};
+  // Ifmap unpacker: the bytes of the current beat (and room for an eight-value copy from any).
+  int16_t cur_[16] = {};
   unsigned cur_left_ = 0, cur_idx_ = 0;
   uint64_t pos_in_frame_ = 0;
 
