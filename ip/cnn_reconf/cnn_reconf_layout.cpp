@@ -40,16 +40,19 @@ unsigned kernel_step_beats(const CnnReconfLayer& l, const CnnReconfConfig& c) {
 AxisBeat kernel_beat(const std::vector<int8_t>& kern, const CnnReconfLayer& l,
                      const CnnReconfConfig& c, unsigned mg, unsigned ng, unsigned q) {
   const unsigned t_n = c.t_n, tm = l.tm(c), kk = l.k * l.k, len = tm * kk, block = t_n * len;
+  unsigned tm_log = 0;  // T_M is 1, 2, 4 or 8
+  while ((1u << tm_log) < tm) ++tm_log;
   AxisBeat b;
   b.keep = 0;
-  for (unsigned i = 0; i < 8; ++i) {
-    const unsigned byte = q * 8 + i;
-    if (byte >= block) break;
-    const unsigned n = byte / len, rem = byte % len, st = rem / tm, m = rem % tm;
+  // Byte q*8 + i of the block is ofmap n, (s, t) = st, ifmap m: n and rem = st*T_M + m step on.
+  unsigned n = q * 8 / len, rem = q * 8 % len;
+  for (unsigned i = 0; i < 8 && q * 8 + i < block; ++i) {
+    const unsigned st = rem >> tm_log, m = rem & (tm - 1);
     const unsigned o = ng * t_n + n, j = mg * tm + m;
     const int8_t v = j < l.m ? kern[(static_cast<size_t>(o) * l.m + j) * kk + st] : int8_t{0};
     b.data[0] |= uint64_t{static_cast<uint8_t>(v)} << (8 * i);
     b.keep |= 1ull << i;
+    if (++rem == len) rem = 0, ++n;
   }
   b.last = q + 1 == kernel_step_beats(l, c);
   return b;
