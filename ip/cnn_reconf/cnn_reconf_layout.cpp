@@ -16,19 +16,17 @@ AxisBeat ifmap_beat(const std::vector<uint8_t>& maps, const CnnReconfLayer& l,
                     const CnnReconfConfig& c, unsigned mg, uint64_t q) {
   const unsigned tm = l.tm(c), ppb = 8 / tm;
   const uint64_t hw = uint64_t{l.h} * l.w;
+  // Ifmaps mg*T_M .. of the group that exist (the others are sent as zeros).
+  const unsigned j0 = mg * tm, mv = j0 < l.m ? std::min(tm, l.m - j0) : 0u;
+  const uint8_t* plane = maps.data() + j0 * hw;
   AxisBeat b;
   b.keep = 0;
-  for (unsigned p = 0; p < ppb; ++p) {
-    const uint64_t pos = q * ppb + p;
-    if (pos >= hw) break;
-    for (unsigned m = 0; m < tm; ++m) {
-      const unsigned j = mg * tm + m, byte = p * tm + m;
-      const uint8_t v = j < l.m ? maps[j * hw + pos] : 0;
-      b.data[0] |= uint64_t{v} << (8 * byte);
-      b.keep |= 1ull << byte;
-    }
+  uint64_t pos = q * ppb;
+  for (unsigned p = 0; p < ppb && pos < hw; ++p, ++pos) {
+    for (unsigned m = 0; m < mv; ++m) b.data[0] |= uint64_t{plane[m * hw + pos]} << (8 * (p * tm + m));
+    b.keep |= ((1ull << tm) - 1) << (p * tm);
   }
-  b.last = q + 1 == ifmap_frame_beats(l, c);
+  b.last = (q + 1) * ppb >= hw;  // q + 1 == ifmap_frame_beats
   b.dest = static_cast<uint8_t>(mg);
   return b;
 }
@@ -94,7 +92,7 @@ LayerStreamer::LayerStreamer(AxisFifo& ifmap, AxisFifo& kernel, const CnnReconfL
 
 void LayerStreamer::tick(uint64_t cycle) {
   if (!ifmap_done() && cycle >= in_start_ && cycle >= in_next_ && in_.can_push()) {
-    in_.try_push(ifmap_beat(maps_, l_, c_, is_ % mgs_, iq_));
+    in_.try_push(ifmap_beat(maps_, l_, c_, img_, iq_));
     if (first_ifmap_cycle == kNever) first_ifmap_cycle = cycle;
     last_ifmap_cycle = cycle;
     ++ifmap_beats_sent;
@@ -102,14 +100,16 @@ void LayerStreamer::tick(uint64_t cycle) {
     if (++iq_ == fbeats_) {
       iq_ = 0;
       ++is_;
+      if (++img_ == mgs_) img_ = 0;
     }
   }
   if (!kernel_done() && cycle >= k_start_ && cycle >= k_next_ && kin_.can_push()) {
-    kin_.try_push(kernel_beat(kern_, l_, c_, ks_ % mgs_, ks_ / mgs_, kq_));
+    kin_.try_push(kernel_beat(kern_, l_, c_, kmg_, kng_, kq_));
     k_next_ = cycle + k_interval_;
     if (++kq_ == kbeats_) {
       kq_ = 0;
       ++ks_;
+      if (++kmg_ == mgs_) kmg_ = 0, ++kng_;
     }
   }
 }

@@ -64,6 +64,7 @@ class LayerStreamer final : public Tickable {
   unsigned in_interval_, k_interval_;
   uint64_t in_start_, k_start_, in_next_ = 0, k_next_ = 0;
   unsigned is_ = 0, ks_ = 0, kq_ = 0;
+  unsigned img_ = 0, kmg_ = 0, kng_ = 0;  // ifmap group of frame is_, groups of step ks_
   uint64_t iq_ = 0;
 };
 
