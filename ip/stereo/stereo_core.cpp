@@ -150,18 +150,25 @@ inline void copy_elem(uint8_t* dst, const uint8_t* src, size_t n) {
 
 void StereoWindowBuffer::push(const uint8_t* elem) {
   const size_t word_bytes = static_cast<size_t>(rows_ - 1) * elem_;
+  // The read port and the write port address the same word (read-first, see start()).
   uint8_t* word = &line_[static_cast<size_t>(wr_ptr_) * word_bytes];
-  // Unpack the oldest word (it feeds column 0 of rows 1..rows-1) before it is overwritten.
-  std::memcpy(word_.data(), &line_[static_cast<size_t>(rd_ptr_) * word_bytes], word_bytes);
-  // Pack the last column of rows 0..rows-2 into the line buffer.
-  for (unsigned r = 0; r + 1 < rows_; ++r) copy_elem(word + r * elem_, at(r, cols_ - 1), elem_);
   // win_shift: every register moves one column on; the new column 0 takes the input and the
-  // unpacked word. A moving head stands for the shift (each row keeps its columns twice).
+  // unpacked word. A moving head stands for the shift (each row keeps its columns twice), so
+  // the new column 0 of a row is where its last column was: that value is packed into the line
+  // buffer (rows 0..rows-2) as the oldest word element it replaces goes to the next row.
   head_ = head_ == 0 ? cols_ - 1 : head_ - 1;
+  const uint8_t* in = elem;
+  uint8_t* next = word_.data();  // rows_ - 1 elements: the unpacked word, one per row below
   for (unsigned r = 0; r < rows_; ++r) {
-    const uint8_t* src = r == 0 ? elem : &word_[(r - 1) * elem_];
-    copy_elem(reg(r, head_), src, elem_);
-    copy_elem(reg(r, head_ + cols_), src, elem_);
+    uint8_t* col0 = reg(r, head_);
+    if (r + 1 < rows_) {
+      uint8_t* w = word + r * elem_;
+      copy_elem(next + r * elem_, w, elem_);  // unpack (it feeds column 0 of row r + 1)
+      copy_elem(w, col0, elem_);              // pack the last column of row r
+    }
+    copy_elem(col0, in, elem_);
+    copy_elem(reg(r, head_ + cols_), in, elem_);
+    in = next + r * elem_;
   }
   wr_ptr_ = wr_ptr_ == 0 ? line_len_ - 1 : wr_ptr_ - 1;
   rd_ptr_ = rd_ptr_ == 0 ? line_len_ - 1 : rd_ptr_ - 1;
