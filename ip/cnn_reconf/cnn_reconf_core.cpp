@@ -350,6 +350,11 @@ bool CnnReconfCore::next_position(int16_t* dst) {
     AxisBeat beat;
     if (!in_.try_pop(beat)) return false;
     ++in_beats;
+    if (ppb_ == 1) {  // T_M = 8: the beat is the position
+      for (unsigned i = 0; i < 8; ++i) dst[i] = static_cast<uint8_t>(beat.data[0] >> (8 * i));
+      if (++pos_in_frame_ == frame_) pos_in_frame_ = 0;
+      return true;
+    }
     for (unsigned i = 0; i < 8; ++i) cur_[i] = static_cast<uint8_t>(beat.data[0] >> (8 * i));
     cur_left_ = ppb_;
     cur_idx_ = 0;
