@@ -62,18 +62,13 @@ inline unsigned sad(const uint8_t* a, const uint8_t* b, unsigned n) {
   return sum;
 }
 
-// floor(x / y), y > 0: below 2^53 both are exact doubles and the rounded double quotient is
-// within one of the floor, which one correction step then reaches.
-inline uint64_t floor_div(uint64_t x, uint64_t y) {
-  constexpr uint64_t kExact = 1ull << 53;
-  if (x >= kExact || y >= kExact) return x / y;
-  uint64_t q = static_cast<uint64_t>(static_cast<double>(x) / static_cast<double>(y));
-  if (q * y > x)
-    --q;
-  else if ((q + 1) * y <= x)
-    ++q;
-  return q;
-}
+// Kernels marked so are also compiled for AVX2 and AVX-512 on x86-64 and chosen when the program
+// starts (the binary stays portable).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ZVP_STEREO_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define ZVP_STEREO_CLONES
+#endif
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("stereo: " + what); }
 
@@ -155,18 +150,25 @@ inline void copy_elem(uint8_t* dst, const uint8_t* src, size_t n) {
 
 void StereoWindowBuffer::push(const uint8_t* elem) {
   const size_t word_bytes = static_cast<size_t>(rows_ - 1) * elem_;
+  // The read port and the write port address the same word (read-first, see start()).
   uint8_t* word = &line_[static_cast<size_t>(wr_ptr_) * word_bytes];
-  // Unpack the oldest word (it feeds column 0 of rows 1..rows-1) before it is overwritten.
-  std::memcpy(word_.data(), &line_[static_cast<size_t>(rd_ptr_) * word_bytes], word_bytes);
-  // Pack the last column of rows 0..rows-2 into the line buffer.
-  for (unsigned r = 0; r + 1 < rows_; ++r) copy_elem(word + r * elem_, at(r, cols_ - 1), elem_);
   // win_shift: every register moves one column on; the new column 0 takes the input and the
-  // unpacked word. A moving head stands for the shift (each row keeps its columns twice).
+  // unpacked word. A moving head stands for the shift (each row keeps its columns twice), so
+  // the new column 0 of a row is where its last column was: that value is packed into the line
+  // buffer (rows 0..rows-2) as the oldest word element it replaces goes to the next row.
   head_ = head_ == 0 ? cols_ - 1 : head_ - 1;
+  const uint8_t* in = elem;
+  uint8_t* next = word_.data();  // rows_ - 1 elements: the unpacked word, one per row below
   for (unsigned r = 0; r < rows_; ++r) {
-    const uint8_t* src = r == 0 ? elem : &word_[(r - 1) * elem_];
-    copy_elem(reg(r, head_), src, elem_);
-    copy_elem(reg(r, head_ + cols_), src, elem_);
+    uint8_t* col0 = reg(r, head_);
+    if (r + 1 < rows_) {
+      uint8_t* w = word + r * elem_;
+      copy_elem(next + r * elem_, w, elem_);  // unpack (it feeds column 0 of row r + 1)
+      copy_elem(w, col0, elem_);              // pack the last column of row r
+    }
+    copy_elem(col0, in, elem_);
+    copy_elem(reg(r, head_ + cols_), in, elem_);
+    in = next + r * elem_;
   }
   wr_ptr_ = wr_ptr_ == 0 ? line_len_ - 1 : wr_ptr_ - 1;
   rd_ptr_ = rd_ptr_ == 0 ? line_len_ - 1 : rd_ptr_ - 1;
@@ -246,6 +248,8 @@ StereoCore::StereoCore(const StereoCoreConfig& cfg, AxisFifo& s_axis_left, AxisF
   // Regions of Figure 3.3 in window coordinates: register (r, c) holds the pixel sT - r rows
   // and sT - c columns from the centre, so r > sT is north and c > sT is west.
   region_.assign(wt_ * wt_, 6);
+  const unsigned lanes = wt_ * wt_ <= 32 ? 32 : 256;  // of census_vector
+  region_masks_.assign(6 * lanes, 0);
   for (unsigned r = 0; r < wt_; ++r)
     for (unsigned c = 0; c < wt_; ++c) {
       uint8_t g;
@@ -260,6 +264,7 @@ StereoCore::StereoCore(const StereoCoreConfig& cfg, AxisFifo& s_axis_left, AxisF
       else
         g = c > st_ ? 4 : 5;  // SW, SE
       region_[r * wt_ + c] = g;
+      if (g < 6) region_masks_[g * lanes + r * wt_ + c] = 1;
     }
 
   rec_l_.assign(elem_l_, 0);
@@ -411,10 +416,51 @@ void StereoCore::tick(uint64_t cycle) {
   if (iter_ == total_iters_) end_frame(cycle);
 }
 
+namespace {
+// Transformation of a WT x WT window (wt2 = WT*WT pixels px, row-major from register (0, 0),
+// zero-padded to N) with the census elements of Figure 3.9(a) as thresholds on |pixel - centre|
+// (the same values as the table, checked at construction) and the region counts as sums over
+// per-region masks (zero beyond wt2), over N lanes so that the compiler vectorises both.
+template <unsigned N>
+__attribute__((always_inline)) inline void census_body(const uint8_t* px, unsigned wt2, const uint8_t* region_masks,
+                                                       uint8_t* vec) {
+  const int16_t centre = px[wt2 / 2];
+  uint8_t code[N], ge[N];
+  for (unsigned k = 0; k < N; ++k) {
+    const auto diff = static_cast<int16_t>(int16_t{px[k]} - centre);
+    const auto a = static_cast<uint16_t>(diff < 0 ? -diff : diff);
+    using U = uint16_t;
+    const auto mag = static_cast<int16_t>(16 - 4 * U(a >= 4) - 4 * U(a >= 8) - 4 * U(a >= 16) - 2 * U(a >= 32) -
+                                          U(a >= 48) - U(a >= 64));
+    code[k] = static_cast<uint8_t>(16 + (diff >= 0 ? mag : -mag));
+    ge[k] = diff >= 0;
+  }
+  std::memcpy(vec, code, wt2);
+  for (unsigned g = 0; g < 6; ++g) {
+    const uint8_t* mask = region_masks + g * N;
+    uint8_t n = 0;  // at most 56 (WT = 15)
+    for (unsigned k = 0; k < N; ++k) n = static_cast<uint8_t>(n + (ge[k] & mask[k]));
+    vec[wt2 + g] = n;
+  }
+}
+ZVP_STEREO_CLONES void census_vector(const uint8_t* px, unsigned wt2, const uint8_t* region_masks, uint8_t* vec) {
+  if (wt2 <= 32)
+    census_body<32>(px, wt2, region_masks, vec);
+  else
+    census_body<256>(px, wt2, region_masks, vec);
+}
+}  // namespace
+
 void StereoCore::transform(const StereoWindowBuffer& win, bool in_frame, uint8_t* vec) const {
   std::memset(vec, 0, vec_bytes_);
   if (!in_frame) {
     std::memset(vec, 16, wt_ * wt_);
+    return;
+  }
+  if (fast_ok_) {
+    uint8_t px[256] = {};
+    for (unsigned r = 0; r < wt_; ++r) std::memcpy(px + r * wt_, win.at(r, 0), wt_);
+    census_vector(px, wt_ * wt_, region_masks_.data(), vec);
     return;
   }
   const int centre = *win.at(st_, st_);
@@ -456,49 +502,82 @@ void StereoCore::fetch_stage(uint8_t left, uint8_t right) {
   }
 }
 
-// The dissimilarity of every disparity level of the current pixel, computed together when the
-// first partition runs (the buffers do not change during an iteration, so each partition
-// selects from the same values the hardware computes in its own cycle). The levels are the
-// inner loop, so that the compiler vectorises it: the candidate pixels, their window centres
-// and the memoised costs of one window position are contiguous across levels.
-void StereoCore::dissimilarities() {
-  using Acc = uint32_t;
-  const uint64_t int_mask = (1ull << int_bits_) - 1;
-  const uint64_t fix_mask = (1ull << (int_bits_ + frac_bits_)) - 1;
-  const unsigned dr = dr_;
-  Acc num[256], den[256];
-  uint8_t centre[256];
+namespace {
+// The dissimilarities of dr levels over a W x W window: window position i has the candidate
+// pixels cand[i][dd], the weight wp[i] of the reference window and the memoised costs
+// mc[i][dd]; the levels are the inner loop, so that the compiler vectorises it (DR: dr known
+// at compile time, the sums then stay in registers).
+template <unsigned DR>
+__attribute__((always_inline)) inline void window_diss_body(const uint8_t* const* cand, const uint8_t* const* mc_bytes,
+                                                            const uint8_t* wp, const uint8_t* centre, unsigned n_pos,
+                                                            unsigned dr_rt, const uint64_t* masks, uint64_t* diss,
+                                                            bool* over) {
+  const unsigned dr = DR ? DR : dr_rt;
+  uint32_t num[256];
+  uint16_t den[256];  // at most 15 x 15 x 256
   uint16_t mc[256];
-  std::memcpy(centre, wb_r_.at(s_, s_ + dmin_), dr);
-  std::fill_n(num, dr, Acc{0});
-  std::fill_n(den, dr, Acc{0});
-  for (unsigned r = 0; r < w_; ++r) {
-    for (unsigned c = 0; c < w_; ++c) {
-      const uint8_t* cand = wb_r_.at(r, c + dmin_);  // cand[dd]: column dmin + dd + c
-      std::memcpy(mc, mc_l_.at(r, c) + costs_off_, 2 * dr);
-      // 16-bit lanes where the values fit (weights <= 16, their product <= 256, MC < 2^16),
-      // widened to 32 bits for the products with MC and the sums.
-      const uint16_t wp = w_ref_[r * w_ + c];
-      for (unsigned dd = 0; dd < dr; ++dd) {
-        const auto diff = static_cast<int16_t>(int16_t{cand[dd]} - int16_t{centre[dd]});
-        const auto a = static_cast<uint16_t>(diff < 0 ? -diff : diff);
-        // weight_code_ (Figure 3.9(a)) as thresholds on |diff|; checked at construction.
-        using U = uint16_t;
-        const auto wq = static_cast<U>(16 - 4 * U(a >= 4) - 4 * U(a >= 8) - 4 * U(a >= 16) -
-                                       2 * U(a >= 32) - U(a >= 48) - U(a >= 64));
-        const uint16_t ww = static_cast<uint16_t>(wq * wp);  // w(Q,C) x w(P,R)
-        num[dd] += Acc{ww} * mc[dd];                         // w(Q,C) x w(P,R) x MC
-        den[dd] += ww;
-      }
+  std::fill_n(num, dr, uint32_t{0});
+  std::fill_n(den, dr, uint16_t{0});
+  for (unsigned i = 0; i < n_pos; ++i) {
+    const uint8_t* cd = cand[i];
+    std::memcpy(mc, mc_bytes[i], 2 * dr);
+    // 16-bit lanes where the values fit (weights <= 16, their product <= 256, MC < 2^16),
+    // widened to 32 bits for the products with MC.
+    const uint16_t w = wp[i];
+    for (unsigned dd = 0; dd < dr; ++dd) {
+      const auto diff = static_cast<int16_t>(int16_t{cd[dd]} - int16_t{centre[dd]});
+      const auto a = static_cast<uint16_t>(diff < 0 ? -diff : diff);
+      // weight_code_ (Figure 3.9(a)) as thresholds on |diff|; checked at construction.
+      using U = uint16_t;
+      const auto wq = static_cast<U>(16 - 4 * U(a >= 4) - 4 * U(a >= 8) - 4 * U(a >= 16) -
+                                     2 * U(a >= 32) - U(a >= 48) - U(a >= 64));
+      const uint16_t ww = static_cast<uint16_t>(wq * w);  // w(Q,C) x w(P,R)
+      num[dd] += uint32_t{ww} * mc[dd];                     // w(Q,C) x w(P,R) x MC
+      den[dd] = static_cast<uint16_t>(den[dd] + ww);
     }
   }
+  // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den), truncating, F fractional bits: the raw
+  // quotient ((num' << F) << F) / (den' << F) is floor(x / den') with x = num' << F (num',
+  // den': the integer bits), x below 2^43 (F <= 11). x and den' are exact doubles, and below
+  // 2^53 the rounding error of the double quotient (at most x / den' / 2^53) is less than 1 /
+  // den', the least distance of x / den' to a larger integer: truncating it is the floor.
+  const uint64_t int_mask = masks[0], fix_mask = masks[1];
+  const double scale = static_cast<double>(masks[2]);
   for (unsigned dd = 0; dd < dr; ++dd) {
-    over_[dd] = num[dd] > int_mask;
-    // ap_ufixed<I+F, I>(num) / ap_ufixed<I+F, I>(den): truncating, F fractional bits.
-    const uint64_t v_num = (uint64_t(num[dd]) & int_mask) << frac_bits_;
-    const uint64_t v_den = (uint64_t(den[dd]) & int_mask) << frac_bits_;
-    diss_[dd] = v_den ? floor_div(v_num << frac_bits_, v_den) & fix_mask : fix_mask;
+    over[dd] = num[dd] > int_mask;
+    const auto x = static_cast<uint32_t>(num[dd] & int_mask);
+    const auto y = static_cast<uint32_t>(den[dd] & int_mask);
+    const double q = static_cast<double>(x) * scale / static_cast<double>(y ? y : 1u);
+    diss[dd] = y ? static_cast<uint64_t>(q) & fix_mask : fix_mask;
   }
+}
+
+ZVP_STEREO_CLONES void window_diss(const uint8_t* const* cand, const uint8_t* const* mc, const uint8_t* wp,
+                                   const uint8_t* centre, unsigned n_pos, unsigned dr, const uint64_t* masks,
+                                   uint64_t* diss, bool* over) {
+  if (dr == 32)
+    window_diss_body<32>(cand, mc, wp, centre, n_pos, dr, masks, diss, over);
+  else
+    window_diss_body<0>(cand, mc, wp, centre, n_pos, dr, masks, diss, over);
+}
+}  // namespace
+
+// The dissimilarity of every disparity level of the current pixel, computed together when the
+// first partition runs (the buffers do not change during an iteration, so each partition
+// selects from the same values the hardware computes in its own cycle). The candidate pixels,
+// their window centres and the memoised costs of one window position are contiguous across
+// levels (window_diss).
+void StereoCore::dissimilarities() {
+  const uint64_t masks[3] = {(1ull << int_bits_) - 1, (1ull << (int_bits_ + frac_bits_)) - 1, 1ull << frac_bits_};
+  const uint8_t* cand[15 * 15];
+  const uint8_t* mc[15 * 15];
+  unsigned i = 0;
+  for (unsigned r = 0; r < w_; ++r)
+    for (unsigned c = 0; c < w_; ++c, ++i) {
+      cand[i] = wb_r_.at(r, c + dmin_);  // cand[dd]: column dmin + dd + c
+      mc[i] = mc_l_.at(r, c) + costs_off_;
+    }
+  window_diss(cand, mc, w_ref_.data(), wb_r_.at(s_, s_ + dmin_), w_ * w_, dr_, masks, diss_, over_);
 }
 
 void StereoCore::compute_partition(unsigned k) {
