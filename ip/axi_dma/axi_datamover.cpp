@@ -10,8 +10,7 @@
 
 namespace zvp {
 
-void drain_responses(BusMasterIf* bus, uint64_t cycle) {
-  if (cycle < bus->poll_from()) return;
+void drain_responses_due(BusMasterIf* bus, uint64_t cycle) {
   while (BusRequest* r = bus->poll(cycle)) {
     reinterpret_cast<BusClient*>(static_cast<uintptr_t>(r->tag))->on_response(r, cycle);
   }

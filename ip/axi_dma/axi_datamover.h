@@ -45,7 +45,10 @@ class BusClient {
 };
 
 // Polls `bus` once for everything completed at `cycle` and routes each request to its issuer.
-void drain_responses(BusMasterIf* bus, uint64_t cycle);
+void drain_responses_due(BusMasterIf* bus, uint64_t cycle);
+inline void drain_responses(BusMasterIf* bus, uint64_t cycle) {
+  if (cycle >= bus->poll_from()) drain_responses_due(bus, cycle);  // nothing due before
+}
 
 // Byte FIFO with a fixed capacity (the data FIFO of the DataMover).
 class ByteRing {

@@ -249,7 +249,59 @@ void CnnSimdCore::load_kernels() {
   }
 }
 
+template <unsigned TM>
+void CnnSimdCore::buffer_shift_tm(const AxisBeat* in) {
+  // buffer_shift() for a T_M known at compile time: every stage is TM pairs moved as one block.
+  constexpr size_t kB = 2 * TM;  // bytes of one stage
+  const unsigned k = lp_.k, st = k - 1;
+  const unsigned lanes_valid = (buf_step_ % mgs_ == mgs_ - 1) ? m_valid_last_ : TM;
+  uint16_t pairs[TM];
+  if (in) {
+    for (unsigned m = 0; m < TM; ++m) {
+      const unsigned byte = 2 * m;
+      pairs[m] = m < lanes_valid ? static_cast<uint16_t>(in->data[byte / 8] >> (8 * (byte % 8)))
+                                 : uint16_t{0};
+    }
+  } else {
+    std::memset(pairs, 0, kB);
+  }
+  if (nr_ & 1) {
+    uint16_t* ra = raux_.data();
+    for (unsigned m = 0; m < TM; ++m) {
+      const uint16_t p = pairs[m];
+      pairs[m] = static_cast<uint16_t>(ra[m] | (p & 0xFF) << 8);
+      ra[m] = static_cast<uint16_t>(p >> 8);
+    }
+  }
+  for (unsigned row = k - 1; row >= 1; --row) {
+    uint16_t* rr = &rows_[(static_cast<size_t>(row) * st) * TM];
+    const uint16_t* prev_last = &rows_[(static_cast<size_t>(row - 1) * st + st - 1) * TM];
+    const unsigned f = row - 1;
+    uint16_t* ram = &bram_[static_cast<size_t>(f) * cfg_.fs_max * TM];
+    for (unsigned i = st - 1; i >= 1; --i) std::memcpy(rr + i * TM, rr + (i - 1) * TM, kB);
+    if (occ_[f] == fifo_depth_) {
+      std::memcpy(rr, ram + static_cast<size_t>(raddr_[f]) * TM, kB);
+      raddr_[f] = raddr_[f] + 1 == fifo_depth_ ? 0 : raddr_[f] + 1;
+      --occ_[f];
+    } else {
+      std::memset(rr, 0, kB);
+    }
+    std::memcpy(ram + static_cast<size_t>(waddr_[f]) * TM, prev_last, kB);
+    waddr_[f] = waddr_[f] + 1 == fifo_depth_ ? 0 : waddr_[f] + 1;
+    ++occ_[f];
+    if (occ_[f] > fifo_max_occ_) fifo_max_occ_ = occ_[f];
+  }
+  uint16_t* r0 = &rows_[0];
+  for (unsigned i = st - 1; i >= 1; --i) std::memcpy(r0 + i * TM, r0 + (i - 1) * TM, kB);
+  std::memcpy(r0, pairs, kB);
+  ++shifted_;
+}
+
 void CnnSimdCore::buffer_shift(const AxisBeat* in) {
+  if (cfg_.t_m == 8) {
+    buffer_shift_tm<8>(in);
+    return;
+  }
   const unsigned tm = cfg_.t_m, k = lp_.k, st = k - 1;
   const bool odd = (nr_ & 1) != 0;
   const unsigned lanes_valid =
@@ -263,7 +315,7 @@ void CnnSimdCore::buffer_shift(const AxisBeat* in) {
     }
     if (odd) {
       const uint16_t rec = static_cast<uint16_t>(raux_[m] | (pair & 0xFF) << 8);
-      raux_[m] = static_cast<uint8_t>(pair >> 8);
+      raux_[m] = static_cast<uint16_t>(pair >> 8);
       pair = rec;
     }
     tmp_[m] = pair;
@@ -388,17 +440,38 @@ void CnnSimdCore::compute_window(int32_t* res) {
     compute_window_packed(res);
     return;
   }
-  gather_window();
   // T_N PEs: lane hi (column 2c) sums A x C, lane lo (column 2c+1) sums B x C over the K*K*T_M
   // operands; see CnnSimdConfig::bit_level_dsp for why this equals the DMAC chains.
   const unsigned tm = cfg_.t_m, tn = cfg_.t_n, k = lp_.k, kp = k + 1;
-  const int16_t* v = win_.data();
 #if defined(__SSE2__)
   if (k == 3 && tm == 8) {
-    // The common case (every VGG-16 layer): the 12 window vectors stay in registers, two PEs
-    // share the horizontal sums.
+    // The common case (every VGG-16 layer): the 12 window vectors of gather_window() are formed
+    // in registers and stay there, two PEs share the horizontal sums.
     __m128i w[12];
-    for (unsigned i = 0; i < 12; ++i) w[i] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + 8 * i));
+    {
+      const int q = static_cast<int>(win_next_);
+      const int rc = q / static_cast<int>(fs_), cc = q % static_cast<int>(fs_);
+      const int h = static_cast<int>(lp_.h), wd = static_cast<int>(lp_.w);
+      const __m128i lo8 = _mm_set1_epi16(0xFF), zero = _mm_setzero_si128();
+      // Columns 2cc-1 .. 2cc+2 (j = 0, 1; halves 0, 1), masked by Recognize Borders.
+      const __m128i k00 = 2 * cc - 1 >= 0 ? lo8 : zero;  // column 2cc-1 (< W always)
+      const __m128i k11 = 2 * cc + 2 < wd ? _mm_set1_epi16(-1) : zero;
+      for (unsigned s = 0; s < 3; ++s) {
+        const int ir = rc + static_cast<int>(s) - 1;
+        __m128i* d = w + 4 * s;
+        if (ir < 0 || ir >= h) {
+          d[0] = d[1] = d[2] = d[3] = zero;
+          continue;
+        }
+        const uint16_t* pr = &rows_[static_cast<size_t>(2 - s) * 2 * 8];  // row 2-s, stages 0, 1
+        const __m128i x1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(pr + 8));  // j = 0
+        const __m128i x0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(pr));      // j = 1
+        d[0] = _mm_and_si128(x1, k00);
+        d[1] = _mm_srli_epi16(x1, 8);  // column 2cc: always inside
+        d[2] = _mm_and_si128(x0, lo8);  // column 2cc+1: always inside
+        d[3] = _mm_and_si128(_mm_srli_epi16(x0, 8), k11);
+      }
+    }
     for (unsigned n = 0; n < tn; n += 2) {
       const int16_t* c0 = &kbank16_[buf_step_ % cfg_.kernel_banks][static_cast<size_t>(n) * kkt_];
       const int16_t* c1 = c0 + kkt_;
@@ -423,6 +496,8 @@ void CnnSimdCore::compute_window(int32_t* res) {
     return;
   }
 #endif
+  gather_window();
+  const int16_t* v = win_.data();
   for (unsigned n = 0; n < tn; ++n) {
     const int16_t* c = &kbank16_[buf_step_ % cfg_.kernel_banks][static_cast<size_t>(n) * kkt_];
     int32_t hi = 0, lo = 0;

@@ -143,6 +143,8 @@ class CnnSimdCore final : public Tickable {
   void load_kernels();
   void advance(uint64_t cycle);
   void buffer_shift(const AxisBeat* in);
+  template <unsigned TM>
+  void buffer_shift_tm(const AxisBeat* in);
   void compute_window(int32_t* res);
   void compute_window_packed(int32_t* res);
   void gather_window();
@@ -169,7 +171,7 @@ class CnnSimdCore final : public Tickable {
   std::vector<uint16_t> bram_;   // (K-1) FIFOs x fs_max x T_M pairs
   std::vector<unsigned> waddr_, raddr_, occ_;
   std::vector<uint16_t> rows_;   // K rows x (K-1) stages x T_M pairs; row 0 newest
-  std::vector<uint8_t> raux_;    // T_M
+  std::vector<uint16_t> raux_;   // T_M (the R_aux bytes, one per lane)
   std::vector<uint16_t> tmp_;    // T_M
   unsigned buf_step_ = 0, in_count_ = 0, shifted_ = 0, win_next_ = 0;
   uint64_t first_in_cycle_ = 0;

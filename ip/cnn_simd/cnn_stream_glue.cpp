@@ -49,15 +49,24 @@ void CnnAxisCombiner::tick(uint64_t) {
     ++stall_cycles;
     return;
   }
-  AxisBeat& o = out_.push_slot();  // every field written below (the inputs fill its width)
-  o.data = {};
+  // Written in place: the inputs fill bytes [0, N*w) of TDATA; the bytes above it are never
+  // written by this combiner and stay zero (the FIFO's slots start zeroed).
+  AxisBeat& o = out_.push_slot();
   o.keep = keep_mask(out_.width_bytes());
   o.id = o.dest = 0;
+  unsigned char* d = reinterpret_cast<unsigned char*>(o.data.data());
   for (unsigned i = 0; i < in_.size(); ++i) {
     const AxisBeat& b = in_[i]->pop_ref();
-    copy_bytes(o, i * w_, b, 0, w_);
     if (i == 0) o.last = b.last, o.user = b.user;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (w_ == 4) {  // the 32-bit DMA streams of the CNN system
+      std::memcpy(d + 4 * i, b.data.data(), 4);
+      continue;
+    }
+#endif
+    copy_bytes(o, i * w_, b, 0, w_);
   }
+  (void)d;
   ++beats;
 }
 

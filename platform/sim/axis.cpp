@@ -18,23 +18,16 @@ AxisFifo::AxisFifo(std::string name, unsigned width_bytes, unsigned depth)
 }
 
 void AxisFifo::commit_slow() {
-  tvalid_ = visible_ > 0;
-  tready_ = pop_wanted_;
-  stall_last_ = stalled_;
-  starve_last_ = starved_;
-  if (popped_) {
-    --count_;
-    --visible_;
-  }
-  if (pushed_) ++count_;
+  // One beat in or one beat out (the interface signals are already settled by commit()).
+  if (popped_) --count_;
+  else ++count_;
   visible_ = count_;
   if (count_ > max_occupancy) max_occupancy = count_;
   if (size_ != 0) {
     tlast_ = q_[head_].last;
     tuser_ = q_[head_].user;
   }
-  if (watch_ && pushed_ != popped_) watch_(count_);
-  pushed_ = popped_ = stalled_ = starved_ = pop_wanted_ = false;
+  if (watch_) watch_(count_);
 }
 
 void AxisFifo::register_stats(StatsRegistry& reg, const std::string& prefix) const {

@@ -101,16 +101,19 @@ class AxisFifo {
 
   // End of cycle: pushes become visible, pops free their slots.
   void commit() {
-    if (!(pushed_ | popped_) && !watch_) {
-      // No beat moved this cycle: the occupancy holds, only the interface signals settle.
-      tvalid_ = visible_ > 0;
-      tready_ = pop_wanted_;
-      stall_last_ = stalled_;
-      starve_last_ = starved_;
-      stalled_ = starved_ = pop_wanted_ = false;
-      return;
+    tvalid_ = visible_ > 0;
+    tready_ = pop_wanted_;
+    stall_last_ = stalled_;
+    starve_last_ = starved_;
+    if (pushed_ != popped_) {
+      commit_slow();  // the occupancy changes
+    } else if (pushed_) {
+      // One beat in, one out: the occupancy (>= 1) holds, the head beat moved on.
+      tlast_ = q_[head_].last;
+      tuser_ = q_[head_].user;
     }
-    commit_slow();
+    // (No beat moved: the occupancy holds, only the interface signals settle.)
+    pushed_ = popped_ = stalled_ = starved_ = pop_wanted_ = false;
   }
 
   // Occupancy as seen by the consumer in the current cycle.
