@@ -158,7 +158,7 @@ void Mm2sMover::commit_in_order() {
 void Mm2sMover::step(uint64_t cycle) {
   if (!active()) return;
   ++busy_cycles;
-  commit_in_order();
+  if (ndone_ != 0) commit_in_order();
   if (error != BusResp::Okay) return;  // the owner halts the channel
 
   // Address side: one AR per cycle.
@@ -227,7 +227,8 @@ void Mm2sMover::step(uint64_t cycle) {
       // Written in place: the TDATA words of the stream's width are cleared (bytes beyond n are
       // zero), the words above it are never written by this mover and stay zero.
       AxisBeat& b = out_->push_slot();
-      for (unsigned w = 0; w < strm_words_; ++w) b.data[w] = 0;
+      b.data[0] = 0;
+      for (unsigned w = 1; w < strm_words_; ++w) b.data[w] = 0;
       fifo_.pop(reinterpret_cast<uint8_t*>(b.data.data()), n);
       b.keep = keep_mask(n);
       b.last = c.tlast && strm_left_ == n;

@@ -65,6 +65,7 @@ void TlmMasterPort::issue(BusRequest* r, uint64_t cycle) {
   s->ext->arb_wait = SC_ZERO_TIME;
   s->ext->wave = wave_.get();
   unsent_.push_back(s);
+  dom_.add_unsent(1);
   ++outstanding_;
   ++bursts;
 }
@@ -74,6 +75,7 @@ void TlmMasterPort::send_all() {
   while (!unsent_.empty()) {
     Slot* s = unsent_.front();
     unsent_.pop_front();
+    dom_.add_unsent(-1);
     tlm::tlm_phase ph = tlm::BEGIN_REQ;
     sc_time d = SC_ZERO_TIME;
     ++undecided_;
@@ -240,8 +242,8 @@ void ClockDomain::sync_to(uint64_t c) {
 bool ClockDomain::after_cycle(uint64_t c) {
   if (!cycle_hooks_.empty())
     for (auto& f : cycle_hooks_) f(c);
-  bool unsent = false, irq_change = false;
-  for (const auto& m : masters_) unsent |= m->has_unsent();
+  const bool unsent = unsent_bursts_ != 0;
+  bool irq_change = false;
   for (auto& q : irqs_) {
     if (q.regs) {
       const uint64_t v = q.regs->version();

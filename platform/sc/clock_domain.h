@@ -161,6 +161,10 @@ class ClockDomain final : public sc_core::sc_module {
   uint64_t current_cycle() const;
   bool sleeping() const { return sleeping_; }
 
+  // Bursts its masters issued and have not sent yet (kept by TlmMasterPort).
+  unsigned unsent_bursts() const { return unsent_bursts_; }
+  void add_unsent(int n) { unsent_bursts_ += n; }
+
   uint64_t syncs = 0, active_cycles = 0, skipped_cycles = 0;
   uint64_t run_ahead_cycles = 0;  // of the active cycles, those stepped by the run-ahead
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
@@ -206,6 +210,7 @@ class ClockDomain final : public sc_core::sc_module {
   }
   std::vector<Horizon> horizons_;
   uint64_t waits_ = 1;  // the domain's waits so far (+1): a stable bound's epoch
+  unsigned unsent_bursts_ = 0;
   bool sleeping_ = false;
   bool tick_once_ = false;
   uint64_t last_sync_cycle_ = 0;
