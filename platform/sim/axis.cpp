@@ -23,10 +23,6 @@ void AxisFifo::commit_slow() {
   else ++count_;
   visible_ = count_;
   if (count_ > max_occupancy) max_occupancy = count_;
-  if (size_ != 0) {
-    tlast_ = q_[head_].last;
-    tuser_ = q_[head_].user;
-  }
   if (watch_) watch_(count_);
 }
 

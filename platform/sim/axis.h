@@ -105,14 +105,8 @@ class AxisFifo {
     tready_ = pop_wanted_;
     stall_last_ = stalled_;
     starve_last_ = starved_;
-    if (pushed_ != popped_) {
-      commit_slow();  // the occupancy changes
-    } else if (pushed_) {
-      // One beat in, one out: the occupancy (>= 1) holds, the head beat moved on.
-      tlast_ = q_[head_].last;
-      tuser_ = q_[head_].user;
-    }
-    // (No beat moved: the occupancy holds, only the interface signals settle.)
+    // One beat in and one out, or none: the occupancy holds, only the interface signals settle.
+    if (pushed_ != popped_) commit_slow();  // the occupancy changes
     pushed_ = popped_ = stalled_ = starved_ = pop_wanted_ = false;
   }
 
@@ -123,8 +117,10 @@ class AxisFifo {
   // Signals of the consumer-side interface in the last committed cycle (for VCD).
   bool tvalid_last() const { return tvalid_; }
   bool tready_last() const { return tready_; }
-  bool tlast_last() const { return tlast_; }
-  uint32_t tuser_last() const { return tuser_; }
+  // TLAST/TUSER of the head beat, or while the FIFO is empty of the beat popped last (its slot
+  // is the one before the head, untouched until a push fills the head slot).
+  bool tlast_last() const { return shown_beat().last; }
+  uint32_t tuser_last() const { return shown_beat().user; }
   // Whether the producer was blocked by a full FIFO / the consumer found it empty in the last
   // committed cycle (timeline).
   bool stalled_last() const { return stall_last_; }
@@ -145,6 +141,7 @@ class AxisFifo {
  private:
   static unsigned popcount64(uint64_t k) { return static_cast<unsigned>(__builtin_popcountll(k)); }
   void commit_slow();
+  const AxisBeat& shown_beat() const { return q_[size_ ? head_ : (head_ ? head_ - 1 : depth_ - 1)]; }
   std::function<void(unsigned)> watch_;
   std::string name_;
   unsigned width_bytes_;
@@ -159,9 +156,8 @@ class AxisFifo {
   bool stalled_ = false;
   bool starved_ = false;
   bool pop_wanted_ = false;
-  bool tvalid_ = false, tready_ = false, tlast_ = false;
+  bool tvalid_ = false, tready_ = false;
   bool stall_last_ = false, starve_last_ = false;
-  uint32_t tuser_ = 0;
 };
 
 }  // namespace zvp
