@@ -71,6 +71,11 @@ printf "%-34s %10s %13s %11s %11s %10s" run wall simulated "PL cyc/s" "stepped/s
 if [ -n "$base" ]; then printf " %10s %7s" "base wall" ratio; fi
 echo
 row "cnn_vgg16 Z7045, one image" cnn_vgg16 --config "$cfg/cnn_vgg16_z7045_tm8_tn8.ini"
+# The Z7020 design (T_N = 2: four times the PL cycles of the Z7045's CONV pass), and both without
+# the FC layers + softmax on the PS (the PS cost model's share of the rows above).
+row "cnn_vgg16 Z7020, one image" cnn_vgg16 --config "$cfg/cnn_vgg16_z7020_tm8_tn2.ini"
+row "cnn_vgg16 Z7045, CONV only" cnn_vgg16 --config "$cfg/cnn_vgg16_z7045_tm8_tn8.ini" --set net.fc=none
+row "cnn_vgg16 Z7020, CONV only" cnn_vgg16 --config "$cfg/cnn_vgg16_z7020_tm8_tn2.ini" --set net.fc=none
 row "cnn_reconf ZU9EG VGG-16" cnn_reconf --config "$cfg/cnn_reconf_vgg16_zu9eg.ini"
 row "stereo PL8 HW, one 640x480 frame" stereo --config "$cfg/stereo_z7045_pl8_hw.ini" --set stereo.frames=1
 row "stereo PL2 SW, 3 frames" stereo --config "$cfg/stereo_z7045_pl2_sw.ini"
