@@ -439,10 +439,10 @@ void S2mmMover::step(uint64_t cycle) {
   const bool rx_pending = rx_idx_ < ncmd_;
   receive(cycle);
   if (wr_idx_ < ncmd_) {
-    // Everything received so far is on the bus and more is to come: no burst can be whole
-    // yet (issue() would return at once).
+    // Everything received so far is on the bus and the packet goes on: nothing to write yet
+    // (issue() would return at once).
     const Entry& e = at(wr_idx_);
-    if (e.rx_done || e.rx != e.issued || e.issued >= e.cmd.len) issue(cycle);
+    if (e.rx_done || e.rx != e.issued) issue(cycle);
   }
   if (!rx_pending && ncmd_ > 0 && outstanding_ > 0) ++resp_wait_cycles;
   retire();
