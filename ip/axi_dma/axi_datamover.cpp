@@ -10,8 +10,7 @@
 
 namespace zvp {
 
-void drain_responses(BusMasterIf* bus, uint64_t cycle) {
-  if (cycle < bus->poll_from()) return;
+void drain_responses_due(BusMasterIf* bus, uint64_t cycle) {
   while (BusRequest* r = bus->poll(cycle)) {
     reinterpret_cast<BusClient*>(static_cast<uintptr_t>(r->tag))->on_response(r, cycle);
   }
@@ -159,7 +158,7 @@ void Mm2sMover::commit_in_order() {
 void Mm2sMover::step(uint64_t cycle) {
   if (!active()) return;
   ++busy_cycles;
-  commit_in_order();
+  if (ndone_ != 0) commit_in_order();
   if (error != BusResp::Okay) return;  // the owner halts the channel
 
   // Address side: one AR per cycle.
@@ -228,7 +227,8 @@ void Mm2sMover::step(uint64_t cycle) {
       // Written in place: the TDATA words of the stream's width are cleared (bytes beyond n are
       // zero), the words above it are never written by this mover and stay zero.
       AxisBeat& b = out_->push_slot();
-      for (unsigned w = 0; w < strm_words_; ++w) b.data[w] = 0;
+      b.data[0] = 0;
+      for (unsigned w = 1; w < strm_words_; ++w) b.data[w] = 0;
       fifo_.pop(reinterpret_cast<uint8_t*>(b.data.data()), n);
       b.keep = keep_mask(n);
       b.last = c.tlast && strm_left_ == n;
@@ -438,7 +438,12 @@ void S2mmMover::step(uint64_t cycle) {
   if (error != BusResp::Okay) return;
   const bool rx_pending = rx_idx_ < ncmd_;
   receive(cycle);
-  issue(cycle);
+  if (wr_idx_ < ncmd_) {
+    // Everything received so far is on the bus and the packet goes on: nothing to write yet
+    // (issue() would return at once).
+    const Entry& e = at(wr_idx_);
+    if (e.rx_done || e.rx != e.issued) issue(cycle);
+  }
   if (!rx_pending && ncmd_ > 0 && outstanding_ > 0) ++resp_wait_cycles;
   retire();
 }
