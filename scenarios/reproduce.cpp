@@ -160,10 +160,15 @@ int main(int argc, char** argv) {
   // says which rows).
   std::vector<std::string> iss_fallback;
   std::string iss_missing;
+  // A --set cpu.mode=... of the user's decides every row's PS model: the ps column then adds
+  // nothing, and rows of one config share one run again.
+  const bool user_mode = std::any_of(sets.begin(), sets.end(),
+                                     [](const std::string& s) { return s.rfind("cpu.mode=", 0) == 0; });
   auto run_args = [&](std::map<std::string, std::string>& h) {
     const std::string ps = h["ps"];
-    if (ps.empty() || ps == "native") return h["args"];
-    if (ps != "iss") throw std::runtime_error("row '" + h["id"] + "': ps '" + ps + "': accepted iss, native or empty");
+    if (!ps.empty() && ps != "native" && ps != "iss")
+      throw std::runtime_error("row '" + h["id"] + "': ps '" + ps + "': accepted iss, native or empty");
+    if (ps.empty() || ps == "native" || user_mode) return h["args"];
     const std::string elf = zvp::reproduce::arm_program(h["binary"]);
     if (!elf.empty()) return h["args"] + (h["args"].empty() ? "" : " ") + "--set cpu.mode=iss";
     if (iss_missing.empty()) iss_missing = zvp::reproduce::arm_program_missing(h["binary"]);

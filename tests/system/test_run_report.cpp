@@ -508,6 +508,21 @@ TEST(RunReport, ReproduceTakesSoftwareRowsFromTheIssAndSaysSo) {
   EXPECT_NE(mds.find(" | predicted | iss | "), std::string::npos) << mds;
 }
 
+// The user's --set cpu.mode decides every row: with cpu.mode=native the ps column adds nothing,
+// so I3 and I7 share one native run again.
+TEST(RunReport, ReproduceWithTheUsersCpuModeRunsEachConfigOnce) {
+  const std::string json = sc.tmp("reproduce_native.json");
+  const Result r = sc.run("reproduce", "--only I3,I7 --quiet --jobs 2 --set cpu.mode=native --out " +
+                                           sc.tmp("reproduce_native") + " --json " + json);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(json);
+  nlohmann::json j;
+  in >> j;
+  ASSERT_EQ(j["runs"].size(), 1u) << j.dump(1);
+  EXPECT_EQ(j["runs"][0]["ps"], "native") << j.dump(1);
+  EXPECT_EQ(j["runs"][0]["rows"], nlohmann::json({"I3", "I7"})) << j.dump(1);
+}
+
 TEST(RunReport, APlotFolderThatIsAFileIsBadInput) {
   const std::string f = sc.tmp("plot_file");
   std::ofstream(f) << "x";
