@@ -2,6 +2,7 @@
 // run it with a JSON report and read the report back, get a metric from the report.
 #pragma once
 
+#include <initializer_list>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -90,5 +91,46 @@ class ScenarioRunner {
  private:
   std::string tag_, bin_;
 };
+
+// ISS tests: whether this build has a system's ARM program and the instruction-set simulator;
+// one scenario run natively and in cpu.mode = iss with the same arguments; the counts both
+// runs must have at zero, and the figures both must have equal.
+inline bool iss_program_ready(const ScenarioRunner& r, const std::string& bin) {
+  struct stat st;
+  if (stat((std::string(ZVP_BUILD_DIR) + "/firmware/arm/" + bin + ".elf").c_str(), &st) != 0 || !r.built(bin))
+    return false;
+  const Result res = r.run(bin, "--set cpu.mode=iss --set cpu.elf=/nonexistent.elf --quiet");
+  return res.out.find("no instruction-set simulator") == std::string::npos;
+}
+
+struct NativeAndIss {
+  nlohmann::json nat, iss;
+  bool ok() const { return !nat.is_null() && !iss.is_null(); }
+};
+
+inline NativeAndIss run_native_and_iss(const ScenarioRunner& r, const std::string& bin, const std::string& args,
+                                       const std::string& tag) {
+  return {r.run_json(bin, args, tag + "_native"), r.run_json(bin, args + " --set cpu.mode=iss", tag + "_iss")};
+}
+
+inline void expect_zero_in_both(const NativeAndIss& p, std::initializer_list<const char*> keys) {
+  for (const char* k : keys) {
+    EXPECT_EQ(metric(p.nat, k), 0) << k;
+    EXPECT_EQ(metric(p.iss, k), 0) << k;
+  }
+}
+
+// Within rel of the native run's value, which must be positive.
+inline void expect_close_in_both(const NativeAndIss& p, std::initializer_list<const char*> keys, double rel) {
+  for (const char* k : keys) {
+    const double n = metric(p.nat, k), i = metric(p.iss, k);
+    EXPECT_GT(n, 0) << k;
+    EXPECT_NEAR(i, n, rel * n) << k << ": native " << n << ", iss " << i;
+  }
+}
+
+inline void expect_equal_in_both(const NativeAndIss& p, std::initializer_list<const char*> keys) {
+  for (const char* k : keys) EXPECT_EQ(metric(p.iss, k), metric(p.nat, k)) << k;
+}
 
 }  // namespace zvp::test

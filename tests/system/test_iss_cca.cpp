@@ -15,53 +15,26 @@ namespace {
 
 const ScenarioRunner kRun("iss_cca_");
 
-bool iss_ready(const std::string& bin) {
-  struct stat st;
-  if (stat((std::string(ZVP_BUILD_DIR) + "/firmware/arm/" + bin + ".elf").c_str(), &st) != 0 || !kRun.built(bin))
-    return false;
-  const Result r = kRun.run(bin, "--set cpu.mode=iss --set cpu.elf=/nonexistent.elf --quiet");
-  return r.out.find("no instruction-set simulator") == std::string::npos;
-}
-
-void expect_rate_close(const nlohmann::json& nat, const nlohmann::json& iss) {
-  for (const char* k : {"fps", "frame_period_us"}) {
-    const double n = metric(nat, k), i = metric(iss, k);
-    EXPECT_GT(n, 0) << k;
-    EXPECT_NEAR(i, n, 0.005 * n) << k << ": native " << n << ", iss " << i;
-  }
-}
-
 TEST(IssCca, OneScanRecordsEqualNativeModeAndTheRateMatches) {
-  if (!iss_ready("cca1s")) GTEST_SKIP() << "no ARM firmware or ISS in this build (gcc-arm-none-eabi, libunicorn-dev)";
+  if (!iss_program_ready(kRun, "cca1s")) GTEST_SKIP() << "no ARM firmware or ISS in this build (gcc-arm-none-eabi, libunicorn-dev)";
   const std::string args = "--config " + kConfigDir + "cca1s_z7020_100_nl256.ini";
-  const nlohmann::json nat = kRun.run_json("cca1s", args, "cca1s_native");
-  const nlohmann::json iss = kRun.run_json("cca1s", args + " --set cpu.mode=iss", "cca1s_iss");
-  ASSERT_FALSE(nat.is_null());
-  ASSERT_FALSE(iss.is_null());
-  for (const char* k : {"model_mismatch_frames", "opencv_mismatch_frames", "dma_errors"}) {
-    EXPECT_EQ(metric(nat, k), 0) << k;
-    EXPECT_EQ(metric(iss, k), 0) << k;
-  }
-  for (const char* k : {"frames", "components", "labels_used_last"}) EXPECT_EQ(metric(iss, k), metric(nat, k)) << k;
-  EXPECT_GT(metric(iss, "iss.irqs_taken"), 0);
-  expect_rate_close(nat, iss);
+  const NativeAndIss p = run_native_and_iss(kRun, "cca1s", args, "cca1s");
+  ASSERT_TRUE(p.ok());
+  expect_zero_in_both(p, {"model_mismatch_frames", "opencv_mismatch_frames", "dma_errors"});
+  expect_equal_in_both(p, {"frames", "components", "labels_used_last"});
+  EXPECT_GT(metric(p.iss, "iss.irqs_taken"), 0);
+  expect_close_in_both(p, {"fps", "frame_period_us"}, 0.005);
 }
 
 TEST(IssCca, TwoDTableLabelFramesEqualNativeModeAndTheRateMatches) {
-  if (!iss_ready("cca2d")) GTEST_SKIP() << "no ARM firmware or ISS in this build";
+  if (!iss_program_ready(kRun, "cca2d")) GTEST_SKIP() << "no ARM firmware or ISS in this build";
   const std::string args = "--config " + kConfigDir + "cca2d_z7045_225_nl64.ini";
-  const nlohmann::json nat = kRun.run_json("cca2d", args, "cca2d_native");
-  const nlohmann::json iss = kRun.run_json("cca2d", args + " --set cpu.mode=iss", "cca2d_iss");
-  ASSERT_FALSE(nat.is_null());
-  ASSERT_FALSE(iss.is_null());
-  for (const char* k : {"verify_errors", "box_errors", "dma_errors"}) {
-    EXPECT_EQ(metric(nat, k), 0) << k;
-    EXPECT_EQ(metric(iss, k), 0) << k;
-  }
-  for (const char* k : {"frames", "verified_frames", "boxes_checked", "labels_used", "overflow_frames"})
-    EXPECT_EQ(metric(iss, k), metric(nat, k)) << k;
-  EXPECT_GT(metric(iss, "verified_frames"), 0);
-  expect_rate_close(nat, iss);
+  const NativeAndIss p = run_native_and_iss(kRun, "cca2d", args, "cca2d");
+  ASSERT_TRUE(p.ok());
+  expect_zero_in_both(p, {"verify_errors", "box_errors", "dma_errors"});
+  expect_equal_in_both(p, {"frames", "verified_frames", "boxes_checked", "labels_used", "overflow_frames"});
+  EXPECT_GT(metric(p.iss, "verified_frames"), 0);
+  expect_close_in_both(p, {"fps", "frame_period_us"}, 0.005);
 }
 
 }  // namespace

@@ -22,39 +22,21 @@ const std::string kVggArgs = "--config " + kConfigDir +
                              "cnn_vgg16_z7020_tm8_tn2.ini --set net.network=custom "
                              "--set net.layers=224x224x16-4p,112x112x4-2p --set net.fc=6272-16,16-8 --set net.verify=true";
 
-bool iss_ready(const std::string& bin) {
-  struct stat st;
-  if (stat((std::string(ZVP_BUILD_DIR) + "/firmware/arm/" + bin + ".elf").c_str(), &st) != 0 || !kRun.built(bin))
-    return false;
-  const Result r = kRun.run(bin, "--set cpu.mode=iss --set cpu.elf=/nonexistent.elf --quiet");
-  return r.out.find("no instruction-set simulator") == std::string::npos;
-}
-
 TEST(IssCnn, Vgg16FeatureMapsAndFcOutputsEqualNativeModeAndTheCyclesMatch) {
-  if (!iss_ready("cnn_vgg16")) GTEST_SKIP() << "no ARM firmware or ISS in this build (gcc-arm-none-eabi, libunicorn-dev)";
-  const nlohmann::json nat = kRun.run_json("cnn_vgg16", kVggArgs, "vgg_native");
-  const nlohmann::json iss = kRun.run_json("cnn_vgg16", kVggArgs + " --set cpu.mode=iss", "vgg_iss");
-  ASSERT_FALSE(nat.is_null());
-  ASSERT_FALSE(iss.is_null());
-  for (const char* k : {"verify_errors", "fc_mismatch"}) {
-    EXPECT_EQ(metric(nat, k), 0) << k;
-    EXPECT_EQ(metric(iss, k), 0) << k;
-  }
-  for (const char* k : {"ofmaps_checksum", "fc_output_checksum", "fc_class", "conv_macs", "ips.cnn.layers"})
-    EXPECT_EQ(metric(iss, k), metric(nat, k)) << k;
-  for (const char* k : {"conv_cycles", "layers.conv1.cycles"}) {
-    const double n = metric(nat, k), i = metric(iss, k);
-    EXPECT_GT(n, 0) << k;
-    EXPECT_NEAR(i, n, 0.005 * n) << k << ": native " << n << ", iss " << i;
-  }
-  EXPECT_GT(metric(iss, "iss.irqs_taken"), 0);
+  if (!iss_program_ready(kRun, "cnn_vgg16")) GTEST_SKIP() << "no ARM firmware or ISS in this build (gcc-arm-none-eabi, libunicorn-dev)";
+  const NativeAndIss p = run_native_and_iss(kRun, "cnn_vgg16", kVggArgs, "vgg");
+  ASSERT_TRUE(p.ok());
+  expect_zero_in_both(p, {"verify_errors", "fc_mismatch"});
+  expect_equal_in_both(p, {"ofmaps_checksum", "fc_output_checksum", "fc_class", "conv_macs", "ips.cnn.layers"});
+  expect_close_in_both(p, {"conv_cycles", "layers.conv1.cycles"}, 0.005);
+  EXPECT_GT(metric(p.iss, "iss.irqs_taken"), 0);
   // The FC layers ran as code: NEON faster than plain, every variant timed.
-  EXPECT_GT(metric(iss, "t_fc_softmax_plain_ms"), metric(iss, "t_fc_softmax_ms"));
-  EXPECT_GT(metric(iss, "t_fc_softmax_gemv_ms"), 0);
+  EXPECT_GT(metric(p.iss, "t_fc_softmax_plain_ms"), metric(p.iss, "t_fc_softmax_ms"));
+  EXPECT_GT(metric(p.iss, "t_fc_softmax_gemv_ms"), 0);
 }
 
 TEST(IssCnn, Vgg16ModeIssNamesTheMissingProgram) {
-  if (!iss_ready("cnn_vgg16")) GTEST_SKIP() << "no ARM firmware or ISS in this build";
+  if (!iss_program_ready(kRun, "cnn_vgg16")) GTEST_SKIP() << "no ARM firmware or ISS in this build";
   Result r = kRun.run("cnn_vgg16", kVggArgs + " --set cpu.mode=iss --set cpu.elf=/nonexistent/fw.elf --quiet");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("cpu.elf"), std::string::npos) << r.out;
@@ -66,23 +48,14 @@ TEST(IssCnn, Vgg16ModeIssNamesTheMissingProgram) {
 }
 
 TEST(IssVdmaFrames, StoresEqualNativeModeAndTheFrameRateMatches) {
-  if (!iss_ready("vdma_frames")) GTEST_SKIP() << "no ARM firmware or ISS in this build";
+  if (!iss_program_ready(kRun, "vdma_frames")) GTEST_SKIP() << "no ARM firmware or ISS in this build";
   const std::string args = "--config " + kConfigDir + "vdma_frames_ddr.ini --set frames.count=4";
-  const nlohmann::json nat = kRun.run_json("vdma_frames", args, "vdma_native");
-  const nlohmann::json iss = kRun.run_json("vdma_frames", args + " --set cpu.mode=iss", "vdma_iss");
-  ASSERT_FALSE(nat.is_null());
-  ASSERT_FALSE(iss.is_null());
-  for (const char* k : {"store_verify_errors", "vdma_error_status", "capture_frame_drops"}) {
-    EXPECT_EQ(metric(nat, k), 0) << k;
-    EXPECT_EQ(metric(iss, k), 0) << k;
-  }
-  for (const char* k : {"frames_captured", "store_frame"}) EXPECT_EQ(metric(iss, k), metric(nat, k)) << k;
-  for (const char* k : {"capture_fps", "frame_period_timer_counts", "bw_vdma_in_mbps"}) {
-    const double n = metric(nat, k), i = metric(iss, k);
-    EXPECT_GT(n, 0) << k;
-    EXPECT_NEAR(i, n, 0.005 * n) << k << ": native " << n << ", iss " << i;
-  }
-  EXPECT_GT(metric(iss, "iss.irqs_taken"), 0);
+  const NativeAndIss p = run_native_and_iss(kRun, "vdma_frames", args, "vdma");
+  ASSERT_TRUE(p.ok());
+  expect_zero_in_both(p, {"store_verify_errors", "vdma_error_status", "capture_frame_drops"});
+  expect_equal_in_both(p, {"frames_captured", "store_frame"});
+  expect_close_in_both(p, {"capture_fps", "frame_period_timer_counts", "bw_vdma_in_mbps"}, 0.005);
+  EXPECT_GT(metric(p.iss, "iss.irqs_taken"), 0);
   const Result r = kRun.run("vdma_frames", args + " --set cpu.mode=iss --set cpu.elf=/nonexistent/fw.elf --quiet");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("cpu.elf"), std::string::npos) << r.out;
