@@ -203,42 +203,26 @@ int main(int argc, char** argv) {
   }
   const std::string tmp = tmpl, bindir = zvp::reproduce::self_dir();
   zvp::remove_on_signal(tmp, true);
-  for (auto& t : targets) {
-    if (!only.empty() && !only.count(t["id"])) continue;
-    auto it = how_by_id.find(t["id"]);
-    if (it == how_by_id.end()) continue;
-    auto& h = it->second;
-    std::string key = h["binary"] + "|" + h["config"] + "|" + h["run_args"];
-    if (run_of.count(key)) continue;
-    Run r;
-    r.binary = h["binary"];
-    r.config = h["config"];
-    r.args = h["run_args"];
-    r.json_path = tmp + "/r" + std::to_string(runs.size()) + ".json";
-    r.log_path = tmp + "/r" + std::to_string(runs.size()) + ".log";
-    run_of[key] = runs.size();
-    runs.push_back(r);
-  }
-  // The instruction-set-simulator runs take longest: they start first, so that the others
-  // fill the remaining jobs beside them (the order changes no result).
-  {
-    std::vector<size_t> order(runs.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_partition(order.begin(), order.end(),
-                          [&](size_t i) { return zvp::reproduce::ps_model(runs[i], sets) == "iss"; });
-    std::vector<Run> sorted;
-    std::vector<size_t> at(runs.size());
-    for (size_t k = 0; k < order.size(); ++k) {
-      at[order[k]] = k;
-      sorted.push_back(runs[order[k]]);
+  // The instruction-set-simulator runs take longest: they are listed (and start) first, so that
+  // the others fill the remaining jobs beside them (the order changes no result).
+  for (const bool iss_pass : {true, false})
+    for (auto& t : targets) {
+      if (!only.empty() && !only.count(t["id"])) continue;
+      auto it = how_by_id.find(t["id"]);
+      if (it == how_by_id.end()) continue;
+      auto& h = it->second;
+      std::string key = h["binary"] + "|" + h["config"] + "|" + h["run_args"];
+      if (run_of.count(key)) continue;
+      Run r;
+      r.binary = h["binary"];
+      r.config = h["config"];
+      r.args = h["run_args"];
+      if ((zvp::reproduce::ps_model(r, sets) == "iss") != iss_pass) continue;
+      r.json_path = tmp + "/r" + std::to_string(runs.size()) + ".json";
+      r.log_path = tmp + "/r" + std::to_string(runs.size()) + ".log";
+      run_of[key] = runs.size();
+      runs.push_back(r);
     }
-    for (auto& ro : run_of) ro.second = at[ro.second];
-    for (size_t k = 0; k < sorted.size(); ++k) {
-      sorted[k].json_path = tmp + "/r" + std::to_string(k) + ".json";
-      sorted[k].log_path = tmp + "/r" + std::to_string(k) + ".log";
-    }
-    runs = std::move(sorted);
-  }
   const std::set<std::string> unused_by = zvp::reproduce::run_all(runs, run_of, {bindir, src, outdir, sets, jobs, quiet});
 
   nlohmann::json rows = nlohmann::json::array();
