@@ -8,6 +8,10 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#define ZVP_CNN_AVX2 1
+#endif
 
 #include "ip/cnn_simd/cnn_dsp.h"
 #include "platform/sim/stats.h"
@@ -22,6 +26,42 @@ namespace {
 inline void shift_stages(uint16_t* p, unsigned n, unsigned tm) {
   for (unsigned i = n; i-- > 0;) p[tm + i] = p[i];
 }
+
+#if defined(ZVP_CNN_AVX2)
+// The T_N PE sums of a K = 3, T_M = 8 window with 256-bit vectors: two PEs per vector. w holds
+// the 12 window vectors (row s, columns j = 0..3 at w[4s+j]), kt the coefficients in
+// (s*3+t, PE, lane) order. Integer sums: the order of the additions changes no bit.
+__attribute__((target("avx2"))) void pe_sums_k3_tm8_avx2(const __m128i* w, const int16_t* kt,
+                                                          unsigned tn, int32_t* res) {
+  __m256i a[9], b[9];
+  for (unsigned s = 0; s < 3; ++s)
+    for (unsigned t = 0; t < 3; ++t) {
+      a[3 * s + t] = _mm256_broadcastsi128_si256(w[4 * s + t]);
+      b[3 * s + t] = _mm256_broadcastsi128_si256(w[4 * s + t + 1]);
+    }
+  const size_t row = static_cast<size_t>(8) * tn;  // coefficients of one (s, t) for all PEs
+  for (unsigned n = 0; n < tn; n += 2) {
+    const int16_t* c = kt + static_cast<size_t>(8) * n;
+    __m256i h = _mm256_setzero_si256(), l = h;
+    for (unsigned st = 0; st < 9; ++st) {
+      const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + st * row));
+      h = _mm256_add_epi32(h, _mm256_madd_epi16(a[st], x));
+      l = _mm256_add_epi32(l, _mm256_madd_epi16(b[st], x));
+    }
+    // Lanes 0..3: PE n, lanes 4..7: PE n+1. Two horizontal adds leave (hi, lo, hi, lo) per half.
+    const __m256i t = _mm256_hadd_epi32(h, l);
+    const __m256i u = _mm256_hadd_epi32(t, t);
+    const __m128i r = _mm_unpacklo_epi64(_mm256_castsi256_si128(u), _mm256_extracti128_si256(u, 1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(res + 2 * n), r);  // hi n, lo n, hi n+1, lo n+1
+  }
+}
+bool cpu_has_avx2() {
+  static const bool v = __builtin_cpu_supports("avx2");
+  return v;
+}
+#else
+bool cpu_has_avx2() { return false; }
+#endif
 
 [[noreturn]] void bad(const std::string& what, unsigned v, const std::string& accepted) {
   throw std::invalid_argument("cnn_simd: " + what + " = " + std::to_string(v) + ", accepted " +
@@ -106,6 +146,7 @@ CnnSimdCore::CnnSimdCore(const CnnSimdConfig& cfg, AxisFifo& s_axis_ifmap,
   for (unsigned b = 0; b < 2; ++b) {
     kbank_[b].assign(b < cfg_.kernel_banks ? static_cast<size_t>(km) * km * tm * tn : 0, 0);
     kbank16_[b].assign(kbank_[b].size(), 0);
+    kbank16t_[b].assign(kbank_[b].size(), 0);
   }
   win_.assign(static_cast<size_t>(km) * (km + 1) * tm, 0);
   ypack_.assign(static_cast<size_t>(km) * km * tm, 0);
@@ -234,11 +275,16 @@ void CnnSimdCore::load_kernels() {
   const size_t bytes = static_cast<size_t>(kkt_) * cfg_.t_n;
   int8_t* k8 = kbank_[bank].data();
   int16_t* k16 = kbank16_[bank].data();
+  int16_t* k16t = kbank16t_[bank].data();
+  const unsigned tm = cfg_.t_m, tn = cfg_.t_n;
   for (unsigned i = 0; i < 8; ++i) {
     const size_t off = static_cast<size_t>(kb_words_) * 8 + i;
     if (off < bytes) {
       k8[off] = static_cast<int8_t>(b.data[0] >> (8 * i));
       k16[off] = k8[off];
+      // (PE n, position st, lane m) -> (st, n, m)
+      const size_t n = off / kkt_, r = off % kkt_;
+      k16t[(r / tm * tn + n) * tm + r % tm] = k8[off];
     }
   }
   ++kernel_words;
@@ -472,6 +518,13 @@ void CnnSimdCore::compute_window(int32_t* res) {
         d[3] = _mm_and_si128(_mm_srli_epi16(x0, 8), k11);
       }
     }
+#if defined(ZVP_CNN_AVX2)
+    if (cfg_.wide_vectors && cpu_has_avx2()) {
+      pe_sums_k3_tm8_avx2(w, kbank16t_[buf_step_ % cfg_.kernel_banks].data(), tn, res);
+      dsp_macs += static_cast<uint64_t>(kkt_) * tn;
+      return;
+    }
+#endif
     for (unsigned n = 0; n < tn; n += 2) {
       const int16_t* c0 = &kbank16_[buf_step_ % cfg_.kernel_banks][static_cast<size_t>(n) * kkt_];
       const int16_t* c1 = c0 + kkt_;

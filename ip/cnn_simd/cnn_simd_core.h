@@ -51,6 +51,9 @@ struct CnnSimdConfig {
   // rule), and a DMAC chain of at most 2^(u/2-16) = 256 uint8 x int8 products (|p| <= 32640,
   // 256 x 32640 < 2^23) never wraps its 24-bit lane (tested against each other).
   bool bit_level_dsp = false;
+  // The dot products with 256-bit vectors (AVX2) when the processor has them (K = 3, T_M = 8);
+  // false: 128-bit ones. The same sums either way (tested against each other).
+  bool wide_vectors = true;
 
   static CnnSimdConfig xc7z020() { return CnnSimdConfig{}; }
   static CnnSimdConfig xc7z045() {
@@ -182,6 +185,7 @@ class CnnSimdCore final : public Tickable {
   // bank s % kernel_banks. kl_step_ is the step being loaded, kb_words_ its words so far.
   std::vector<int8_t> kbank_[2];
   std::vector<int16_t> kbank16_[2];  // the same coefficients widened (dot-product evaluation)
+  std::vector<int16_t> kbank16t_[2];  // widened, in (window position, PE, lane) order
   bool kb_full_[2] = {false, false};
   unsigned kl_step_ = 0, kb_words_ = 0, kb_need_ = 0;
 

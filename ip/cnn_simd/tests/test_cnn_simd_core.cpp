@@ -505,8 +505,8 @@ TEST(CnnSimdCore, StatsAreRegistered) {
 
 // The dot-product evaluation of the SIMD CE (default) against the packed DSP48 model
 // (bit_level_dsp): the same ofmaps and the same cycle count, on random data and on the extreme
-// operands (ifmaps 0/255, coefficients -128/127), for the SSE paths (T_M = 8, K = 3 and K = 5)
-// and the scalar one (T_M = 4).
+// operands (ifmaps 0/255, coefficients -128/127), for the SSE paths (T_M = 8, K = 3 and K = 5;
+// with K = 3 both the 256-bit and the 128-bit vectors) and the scalar one (T_M = 4).
 TEST(CnnSimdCore, DotProductEvaluationEqualsPackedDsp48Model) {
   struct Case {
     CnnSimdConfig cfg;
@@ -519,6 +519,7 @@ TEST(CnnSimdCore, DotProductEvaluationEqualsPackedDsp48Model) {
   for (auto& x : ext.ifm) x = (rng() & 1) ? 255 : 0;
   for (auto& x : ext.kern) x = (rng() % 3 == 0) ? -128 : 127;
   cases.push_back({CnnSimdConfig::xc7z045(), ext});
+  cases.push_back({CnnSimdConfig::xc7z020(), make_layer(16, 6, 10, 12, 3, cr::Pool::kNone, 12, 25)});
   cases.push_back({wide_config(5), make_layer(8, 2, 10, 12, 5, cr::Pool::kNone, 12, 23)});
   CnnSimdConfig tm4 = CnnSimdConfig::xc7z020();
   tm4.t_m = 4;
@@ -527,13 +528,17 @@ TEST(CnnSimdCore, DotProductEvaluationEqualsPackedDsp48Model) {
     const Layer& l = cases[i].l;
     CnnSimdConfig packed = cases[i].cfg;
     packed.bit_level_dsp = true;
-    Harness fast(cases[i].cfg, l), slow(packed, l);
-    const uint64_t cf = fast.run(), cs = slow.run();
-    ASSERT_TRUE(fast.core->done() && slow.core->done()) << i;
+    CnnSimdConfig narrow = cases[i].cfg;
+    narrow.wide_vectors = false;
+    Harness fast(cases[i].cfg, l), slow(packed, l), mid(narrow, l);
+    const uint64_t cf = fast.run(), cs = slow.run(), cm = mid.run();
+    ASSERT_TRUE(fast.core->done() && slow.core->done() && mid.core->done()) << i;
     EXPECT_EQ(cf, cs) << i;
+    EXPECT_EQ(cm, cs) << i;
     EXPECT_EQ(fast.core->busy_cycles, slow.core->busy_cycles) << i;
     const auto got = fast.result(l);
     EXPECT_EQ(got, slow.result(l)) << i;
+    EXPECT_EQ(mid.result(l), got) << i;
     EXPECT_EQ(got, cr::conv_layer(l.ifm, l.kern, l.p.m, l.p.n, l.p.h, l.p.w, l.p.k, l.p.shift, l.p.pool))
         << i;
     size_t nonzero = 0;
