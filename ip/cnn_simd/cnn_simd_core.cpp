@@ -239,6 +239,7 @@ void CnnSimdCore::begin_layer(uint64_t cycle) {
   buf_step_ = 0;
   kl_step_ = 0;
   kb_words_ = 0;
+  kt_n_ = kt_st_ = kt_m_ = 0;
   kb_full_[0] = kb_full_[1] = false;
   reset_buffer();
   latency_taken_ = pool_latency_taken_ = pool_seen_ = false;
@@ -276,15 +277,21 @@ void CnnSimdCore::load_kernels() {
   int8_t* k8 = kbank_[bank].data();
   int16_t* k16 = kbank16_[bank].data();
   int16_t* k16t = kbank16t_[bank].data();
-  const unsigned tm = cfg_.t_m, tn = cfg_.t_n;
+  const unsigned tm = cfg_.t_m, tn = cfg_.t_n, kk = lp_.k * lp_.k;
   for (unsigned i = 0; i < 8; ++i) {
     const size_t off = static_cast<size_t>(kb_words_) * 8 + i;
     if (off < bytes) {
       k8[off] = static_cast<int8_t>(b.data[0] >> (8 * i));
       k16[off] = k8[off];
-      // (PE n, position st, lane m) -> (st, n, m)
-      const size_t n = off / kkt_, r = off % kkt_;
-      k16t[(r / tm * tn + n) * tm + r % tm] = k8[off];
+      // Coefficient (PE kt_n_, position kt_st_, lane kt_m_) of equation (15) order.
+      k16t[(static_cast<size_t>(kt_st_) * tn + kt_n_) * tm + kt_m_] = k8[off];
+      if (++kt_m_ == tm) {
+        kt_m_ = 0;
+        if (++kt_st_ == kk) {
+          kt_st_ = 0;
+          ++kt_n_;
+        }
+      }
     }
   }
   ++kernel_words;
@@ -292,6 +299,7 @@ void CnnSimdCore::load_kernels() {
     kb_full_[bank] = true;
     ++kl_step_;
     kb_words_ = 0;
+    kt_n_ = kt_st_ = kt_m_ = 0;
   }
 }
 

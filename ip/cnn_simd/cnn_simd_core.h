@@ -188,6 +188,7 @@ class CnnSimdCore final : public Tickable {
   std::vector<int16_t> kbank16t_[2];  // widened, in (window position, PE, lane) order
   bool kb_full_[2] = {false, false};
   unsigned kl_step_ = 0, kb_words_ = 0, kb_need_ = 0;
+  unsigned kt_n_ = 0, kt_st_ = 0, kt_m_ = 0;  // the next coefficient's PE, position, lane
 
   // SIMD CE + Accumulate + R&Q pipeline: a ring of `depth_` stages.
   struct Token {

@@ -129,12 +129,14 @@ void Hal::wait_irq(unsigned f2p) {
   ++cpu_.st.irq_waits;
   // Waiting for the line: no MMIO can come before the line rises plus the entry latency.
   cpu_.main_ = Ps7Cpu::Activity::IrqWait;
+  cpu_.irq_wait_mask_ = static_cast<uint16_t>(1u << f2p);
   cpu_.wait_what_ = "interrupt IRQ_F2P[" + std::to_string(f2p) + "]";
   const sc_time w0 = sc_core::sc_time_stamp();
   while (!cpu_.irq_f2p[f2p].read()) sc_core::wait(cpu_.irq_ev_);
   if (Timeline::active()) cpu_.tl_slice("firmware", "wait " + cpu_.wait_what_, w0);
   cpu_.wait_what_.clear();
   cpu_.main_ = Ps7Cpu::Activity::Running;
+  cpu_.irq_wait_mask_ = 0;
   wait_cycles(cpu_.p_.irq_latency_cycles);
 }
 
@@ -157,6 +159,7 @@ unsigned Hal::wait_irq_line(uint16_t mask, double entry_cycles) {
     if ((mask >> f) & 1u) lines += (lines.empty() ? "" : " or ") + std::string("IRQ_F2P[") + std::to_string(f) + "]";
   cpu_.main_ = Ps7Cpu::Activity::IrqWait;
   cpu_.irq_wait_entry_cycles_ = entry_cycles;
+  cpu_.irq_wait_mask_ = mask;
   cpu_.wait_what_ = "interrupt " + lines;
   int f;
   const sc_time w0 = sc_core::sc_time_stamp();
@@ -165,6 +168,7 @@ unsigned Hal::wait_irq_line(uint16_t mask, double entry_cycles) {
   cpu_.wait_what_.clear();
   cpu_.main_ = Ps7Cpu::Activity::Running;
   cpu_.irq_wait_entry_cycles_ = -1;
+  cpu_.irq_wait_mask_ = 0;
   return static_cast<unsigned>(f);
 }
 
@@ -287,7 +291,7 @@ void Ps7Cpu::timed_wait(const sc_time& d) {
   main_ = Activity::Running;
 }
 
-sc_time Ps7Cpu::mmio_horizon() const {
+sc_time Ps7Cpu::mmio_horizon(uint16_t own, bool main_held) const {
   const sc_time now = sc_core::sc_time_stamp();
   const sc_time irq_entry = period_ * p_.irq_latency_cycles;
   static const sc_time kSecond(1, sc_core::SC_SEC);  // the resolution is fixed by now
@@ -295,13 +299,20 @@ sc_time Ps7Cpu::mmio_horizon() const {
   sc_time h = far;
   // The run ends now: nothing steps past this instant.
   if (returned_) return now;
-  switch (main_) {
+  if (!main_held) switch (main_) {
     case Activity::Off: break;
     case Activity::Running: h = now; break;
     case Activity::TimedWait: h = std::max(now, main_until_); break;
-    case Activity::IrqWait:
-      h = now + (irq_wait_entry_cycles_ >= 0 ? period_ * irq_wait_entry_cycles_ : irq_entry);
+    case Activity::IrqWait: {
+      // Only the asker's lines, all low: the wait ends after the asker raises one (it asks
+      // again then), at the earliest.
+      bool only_own_low = irq_wait_mask_ != 0 && (irq_wait_mask_ & ~own) == 0;
+      for (unsigned f = 0; only_own_low && f < irq_f2p.size(); ++f)
+        if ((irq_wait_mask_ >> f) & 1u) only_own_low = !irq_f2p[f].read();
+      if (!only_own_low)
+        h = now + (irq_wait_entry_cycles_ >= 0 ? period_ * irq_wait_entry_cycles_ : irq_entry);
       break;
+    }
   }
   if (in_handler_) h = now;
   // A handler already taken enters at a fixed instant, not "now + latency" as time passes.
@@ -352,6 +363,7 @@ void Ps7Cpu::run() {
   g_current = &hal_;
   g_fw_cpu = this;
   started_ = true;
+  main_proc_ = sc_core::sc_get_current_process_b();
   main_ = Activity::Running;
   fw_(hal_);
   hal_.phase_end();
@@ -387,7 +399,7 @@ void Ps7Cpu::mmio(uint64_t addr, void* data, unsigned len, bool write) {
   sc_time d = SC_ZERO_TIME;
   const sc_time t0 = sc_core::sc_time_stamp();
   m_axi_gp0->b_transport(p, d);
-  if (d > SC_ZERO_TIME) sc_core::wait(d);
+  if (d > SC_ZERO_TIME) timed_wait(d);  // the response's way back: known in advance
   ++(write ? st.mmio_writes : st.mmio_reads);
   if (Timeline::active()) {
     char b[64];

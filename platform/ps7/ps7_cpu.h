@@ -135,7 +135,16 @@ class Ps7Cpu final : public sc_core::sc_module {
   // access (which reaches a slave later still, after the GP path's latency) or end the run. The
   // clock domains' input horizon: a domain that never steps past it holds, at the end of the run,
   // exactly the state of the instant the firmware returned.
-  sc_core::sc_time mmio_horizon() const;
+  sc_core::sc_time mmio_horizon() const { return mmio_horizon(0, false); }
+  // The same bound as seen by the one process that drives the IRQ_F2P lines `own` (bit n = line
+  // n) and asks again after changing any of them: while the firmware waits for interrupt lines
+  // that are all low and all among `own`, nothing wakes it before that process raises one.
+  // `main_held`: the firmware thread is blocked in a register access that the asker holds until
+  // it reaches the access's cycle (a barrier) and asks again then; until then the firmware does
+  // nothing else. Either way interrupt handlers still bound it.
+  sc_core::sc_time mmio_horizon(uint16_t own, bool main_held) const;
+  // The firmware thread (nullptr before it starts), as sc_core::sc_get_current_process_b() names it.
+  const void* main_process() const { return main_proc_; }
   // Called once the firmware returns (default: sc_stop()).
   void set_on_exit(std::function<void()> f) { on_exit_ = std::move(f); }
   const CpuParams& params() const { return p_; }
@@ -185,6 +194,8 @@ class Ps7Cpu final : public sc_core::sc_module {
   Activity main_ = Activity::Off;
   sc_core::sc_time main_until_;
   double irq_wait_entry_cycles_ = -1;  // >= 0: wait_irq_line's entry instead of irq_latency_cycles
+  uint16_t irq_wait_mask_ = 0;         // the lines the main thread waits for (0: WFI, or none)
+  const void* main_proc_ = nullptr;
   bool in_handler_ = false;
   // A handler taken but not yet entered (the interrupt latency): it starts at handler_due_.
   bool handler_pending_ = false;

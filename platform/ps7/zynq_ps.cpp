@@ -105,8 +105,23 @@ sc_core::sc_time ZynqPs::lookahead(unsigned port) const {
 }
 
 void ZynqPs::attach_domain(ClockDomain& dom) {
-  // The CPU's bound changes only when its own processes run or time advances.
-  dom.set_input_horizon([this] { return cpu.mmio_horizon(); }, true);
+  // The CPU's bound changes only when its own processes run or time advances, or when the
+  // domain changes one of its interrupt outputs (it asks again then). An output it changed at
+  // this instant is not visible on the line yet: until then it counts as not its own. A
+  // register access of the firmware that the domain holds (a barrier) ends when the domain
+  // reaches its cycle, where it stops and asks again.
+  dom.set_input_horizon(
+      [this, &dom, own = -1]() mutable {
+        if (own < 0) {  // the lines the domain drives (connected during elaboration)
+          own = 0;
+          for (unsigned f = 0; f < 16; ++f)
+            if (dom.drives(irq_f2p[f])) own |= 1 << f;
+        }
+        const void* fw = cpu.main_process();
+        return cpu.mmio_horizon(dom.irq_changed_now() ? 0 : static_cast<uint16_t>(own),
+                                fw && dom.barrier_held_by(fw));
+      },
+      true);
 }
 
 void ZynqPs::register_stats(StatsRegistry& reg) const {

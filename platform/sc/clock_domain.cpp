@@ -194,6 +194,7 @@ void ClockDomain::add_irq(std::function<bool()> probe, sc_core::sc_signal<bool>&
 uint64_t ClockDomain::add_barrier(const sc_time& t) {
   uint64_t c = std::max(cycle_at(t), eng_.cycle());  // never in the domain's past
   barriers_.insert(c);
+  barrier_owners_.emplace_back(c, sc_core::sc_get_current_process_b());
   wake_ev_.notify(time_of(c) - sc_core::sc_time_stamp());
   return c;
 }
@@ -201,6 +202,12 @@ uint64_t ClockDomain::add_barrier(const sc_time& t) {
 void ClockDomain::release_barrier(uint64_t c) {
   auto it = barriers_.find(c);
   if (it != barriers_.end()) barriers_.erase(it);
+  const void* self = sc_core::sc_get_current_process_b();
+  auto ob = std::find(barrier_owners_.begin(), barrier_owners_.end(), std::make_pair(c, self));
+  if (ob == barrier_owners_.end())
+    ob = std::find_if(barrier_owners_.begin(), barrier_owners_.end(),
+                      [c](const std::pair<uint64_t, const void*>& b) { return b.first == c; });
+  if (ob != barrier_owners_.end()) barrier_owners_.erase(ob);
   barrier_ev_.notify(SC_ZERO_TIME);
   wake_ev_.notify(SC_ZERO_TIME);  // a sleeping domain re-evaluates what the access changed
   tick_once_ = true;              // the cores see the access in that cycle even if idle
@@ -268,6 +275,9 @@ bool ClockDomain::after_cycle(uint64_t c) {
     if (v != q.last) {
       q.last = v;
       q.out->write(v);
+      irq_changed_ = true;
+      irq_change_time_ = sc_core::sc_time_stamp();
+      ++waits_;  // a bound that depends on the domain's own lines (ZynqPs) is asked again
     }
   }
   if (tracing_)
@@ -331,6 +341,8 @@ void ClockDomain::run() {
       // Nor past the earliest cycle an input from outside (a register access, a beat through a
       // clock converter) could take effect in: the jump cannot be undone once the input shows.
       for (auto& h : horizons_) target = std::min(target, cycle_at(horizon_of(h)));
+      // Nor past a register access that is on its way (it lands on its cycle).
+      if (!barriers_.empty()) target = std::min(target, *barriers_.begin());
       if (target != kNever && target > c) {
         skipped_cycles += target - c;
         eng_.set_cycle(target);

@@ -121,6 +121,17 @@ class ClockDomain final : public sc_core::sc_module {
   // a cycle in which their version() changed (the same outputs, fewer samples).
   void add_irq(std::function<bool()> probe, sc_core::sc_signal<bool>& out,
                const RegBank* regs = nullptr);
+  // Whether one of its interrupt outputs drives `line`.
+  bool drives(const sc_core::sc_signal<bool>& line) const {
+    for (const auto& q : irqs_)
+      if (q.out == &line) return true;
+    return false;
+  }
+  // Whether it changed an interrupt output at the current kernel time (the line shows the new
+  // value only after this evaluation phase). A change also renews the stable horizons.
+  bool irq_changed_now() const {
+    return irq_changed_ && irq_change_time_ == sc_core::sc_time_stamp();
+  }
   // Per-cycle trace hook (only called when tracing).
   void add_trace_hook(std::function<void()> f) { trace_hooks_.push_back(std::move(f)); }
   // Tracing: synchronise every cycle, run the trace hooks, show the masters' AXI channels.
@@ -141,6 +152,13 @@ class ClockDomain final : public sc_core::sc_module {
   // domain stops before that cycle until release_barrier(). Returns the cycle.
   uint64_t add_barrier(const sc_core::sc_time& t);
   void release_barrier(uint64_t cycle);
+  // Whether process `proc` (sc_core::sc_get_current_process_b() of the caller of add_barrier)
+  // holds a barrier: it is blocked in that access until the domain reaches the barrier's cycle.
+  bool barrier_held_by(const void* proc) const {
+    for (const auto& b : barrier_owners_)
+      if (b.second == proc) return true;
+    return false;
+  }
   // Earliest time an access from outside (MMIO) could arrive: the domain never runs ahead of
   // it. Without one, the domain runs ahead freely (bounded by the quantum).
   // `stable`: the bound depends only on the kernel time and on processes other than this
@@ -194,6 +212,7 @@ class ClockDomain final : public sc_core::sc_module {
   std::vector<std::function<void(uint64_t)>> cycle_hooks_;
   sc_core::sc_event wake_ev_, barrier_ev_;
   std::multiset<uint64_t> barriers_;
+  std::vector<std::pair<uint64_t, const void*>> barrier_owners_;  // (cycle, process) of each
   struct Horizon {
     std::function<sc_core::sc_time()> fn;
     bool stable;
@@ -209,7 +228,10 @@ class ClockDomain final : public sc_core::sc_module {
     return h.value;
   }
   std::vector<Horizon> horizons_;
-  uint64_t waits_ = 1;  // the domain's waits so far (+1): a stable bound's epoch
+  // The domain's waits and interrupt output changes so far (+1): a stable bound's epoch.
+  uint64_t waits_ = 1;
+  bool irq_changed_ = false;
+  sc_core::sc_time irq_change_time_;
   unsigned unsent_bursts_ = 0;
   bool sleeping_ = false;
   bool tick_once_ = false;
