@@ -104,7 +104,11 @@ sc_core::sc_time ZynqPs::lookahead(unsigned port) const {
   return ddr.decision_latency() + sp.period() * double(sp.params().resp_latency_cycles);
 }
 
-void ZynqPs::attach_domain(ClockDomain& dom) {
+void ZynqPs::attach_domain(ClockDomain& dom, bool own_bounds) {
+  if (!own_bounds) {
+    dom.set_input_horizon([this] { return cpu.mmio_horizon(); }, true);
+    return;
+  }
   // The CPU's bound changes only when its own processes run or time advances, or when the
   // domain changes one of its interrupt outputs (it asks again then). An output it changed at
   // this instant is not visible on the line yet: until then it counts as not its own. A

@@ -67,7 +67,9 @@ class ZynqPs final : public sc_core::sc_module {
   sc_core::sc_time lookahead(unsigned port) const;
 
   // Makes `dom` safe for register accesses from the CPU (see ClockDomain::set_input_horizon).
-  void attach_domain(class ClockDomain& dom);
+  // `own_bounds` false: the CPU's plain bound (every interrupt wait and register access stops
+  // the domain near the kernel's time), the reference the tighter one is tested against.
+  void attach_domain(class ClockDomain& dom, bool own_bounds = true);
 
   void register_stats(StatsRegistry& reg) const;
   void trace(sc_core::sc_trace_file* tf);
