@@ -13,6 +13,7 @@
 #include "platform/axi/axi_merge.h"
 #include "platform/ps7/zynq_ps.h"
 #include "platform/sim/config.h"
+#include "tests/support/dma_compare.h"
 
 using namespace zvp;
 
@@ -38,15 +39,15 @@ struct Seen {
 // A PS and an AXI DMA in loopback (MM2S -> FIFO -> S2MM) on HP0, in one PL clock; the firmware
 // copies `xfers` buffers, waiting for the S2MM interrupt (or polling MM2S's status), with random
 // delays in between.
-struct System {
+struct Loopback {
+  Seen seen;
   ZynqParams zp;
   std::unique_ptr<ZynqPs> ps;
   std::unique_ptr<ClockDomain> pl;
-  std::unique_ptr<AxiDma> dma;
   std::unique_ptr<AxiMerge> merge;
-  Seen seen;
+  std::unique_ptr<AxiDma> dma;
 
-  System(const std::string& n, bool own_bounds, uint64_t seed, unsigned xfers, uint32_t bytes) {
+  Loopback(const std::string& n, bool own_bounds, uint64_t seed, unsigned xfers, uint32_t bytes) {
     Config cfg;
     zp.read(cfg);
     ps = std::make_unique<ZynqPs>((n + "_ps").c_str(), zp);
@@ -106,7 +107,7 @@ struct System {
 };
 
 void run(uint64_t seed, unsigned xfers, uint32_t bytes) {
-  System a("tight", true, seed, xfers, bytes), b("plain", false, seed, xfers, bytes);
+  Loopback a("tight", true, seed, xfers, bytes), b("plain", false, seed, xfers, bytes);
   sc_core::sc_start();
   ASSERT_TRUE(a.ps->cpu.firmware_returned() && b.ps->cpu.firmware_returned());
   // The reference did its work: the copies are the source.
@@ -120,16 +121,7 @@ void run(uint64_t seed, unsigned xfers, uint32_t bytes) {
   EXPECT_EQ(a.seen.values, b.seen.values);
   EXPECT_EQ(a.pl->active_cycles, b.pl->active_cycles);
   EXPECT_EQ(a.pl->skipped_cycles, b.pl->skipped_cycles);
-  EXPECT_EQ(a.dma->core.mm2s_last_done_cycle, b.dma->core.mm2s_last_done_cycle);
-  EXPECT_EQ(a.dma->core.s2mm_last_done_cycle, b.dma->core.s2mm_last_done_cycle);
-  const Mm2sMover &m1 = a.dma->core.mm2s_mover(), &m2 = b.dma->core.mm2s_mover();
-  EXPECT_EQ(m1.busy_cycles, m2.busy_cycles);
-  EXPECT_EQ(m1.data_wait_cycles, m2.data_wait_cycles);
-  EXPECT_EQ(m1.stream_stall_cycles, m2.stream_stall_cycles);
-  const S2mmMover &s1 = a.dma->core.s2mm_mover(), &s2 = b.dma->core.s2mm_mover();
-  EXPECT_EQ(s1.busy_cycles, s2.busy_cycles);
-  EXPECT_EQ(s1.stream_wait_cycles, s2.stream_wait_cycles);
-  EXPECT_EQ(s1.resp_wait_cycles, s2.resp_wait_cycles);
+  test::expect_same_dma(a.dma->core, b.dma->core);
   // The tighter bound is the one that synchronises less.
   EXPECT_LT(a.pl->syncs, b.pl->syncs);
 }

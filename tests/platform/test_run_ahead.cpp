@@ -17,6 +17,7 @@
 #include "ip/axi_dma/axi_dma.h"
 #include "ip/cnn_simd/cnn_stream_glue.h"
 #include "platform/sc/clock_domain.h"
+#include "tests/support/dma_compare.h"
 
 using namespace zvp;
 using sc_core::sc_time;
@@ -299,25 +300,10 @@ void expect_same(const System& a, const System& b, const Params& p) {
     EXPECT_EQ(x.starve_cycles, y.starve_cycles) << x.name();
     EXPECT_EQ(x.max_occupancy, y.max_occupancy) << x.name();
   }
-  const Mm2sMover &m1 = a.dma->core.mm2s_mover(), &m2 = b.dma->core.mm2s_mover();
-  EXPECT_EQ(m1.busy_cycles, m2.busy_cycles);
-  EXPECT_EQ(m1.data_wait_cycles, m2.data_wait_cycles);
-  EXPECT_EQ(m1.issue_stall_cycles, m2.issue_stall_cycles);
-  EXPECT_EQ(m1.fifo_full_cycles, m2.fifo_full_cycles);
-  EXPECT_EQ(m1.stream_stall_cycles, m2.stream_stall_cycles);
-  EXPECT_EQ(m1.bursts, m2.bursts);
-  const S2mmMover &s1 = a.dma->core.s2mm_mover(), &s2 = b.dma->core.s2mm_mover();
-  EXPECT_EQ(s1.busy_cycles, s2.busy_cycles);
-  EXPECT_EQ(s1.stream_wait_cycles, s2.stream_wait_cycles);
-  EXPECT_EQ(s1.fifo_full_cycles, s2.fifo_full_cycles);
-  EXPECT_EQ(s1.issue_stall_cycles, s2.issue_stall_cycles);
-  EXPECT_EQ(s1.resp_wait_cycles, s2.resp_wait_cycles);
-  EXPECT_EQ(s1.bursts, s2.bursts);
+  test::expect_same_dma(a.dma->core, b.dma->core);
   EXPECT_EQ(a.comb->wait_cycles, b.comb->wait_cycles);
   EXPECT_EQ(a.comb->stall_cycles, b.comb->stall_cycles);
   EXPECT_EQ(a.split->stall_cycles, b.split->stall_cycles);
-  EXPECT_EQ(a.dma->core.mm2s_last_done_cycle, b.dma->core.mm2s_last_done_cycle);
-  EXPECT_EQ(a.dma->core.s2mm_last_done_cycle, b.dma->core.s2mm_last_done_cycle);
   EXPECT_EQ(a.log_mm2s->edges, b.log_mm2s->edges);
   EXPECT_EQ(a.log_s2mm->edges, b.log_s2mm->edges);
   EXPECT_EQ(b.log_mm2s->edges.size(), 2u * p.xfers - 1);  // raised, cleared, ..., raised
