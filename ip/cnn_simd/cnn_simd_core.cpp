@@ -31,8 +31,41 @@ inline void shift_stages(uint16_t* p, unsigned n, unsigned tm) {
 // The T_N PE sums of a K = 3, T_M = 8 window with 256-bit vectors: two PEs per vector. w holds
 // the 12 window vectors (row s, columns j = 0..3 at w[4s+j]), kt the coefficients in
 // (s*3+t, PE, lane) order. Integer sums: the order of the additions changes no bit.
+// Hi/lo lanes 0..3: PE 2g, lanes 4..7: PE 2g+1; two horizontal adds leave (hi, lo, hi, lo) per
+// half, stored as hi 2g, lo 2g, hi 2g+1, lo 2g+1.
+__attribute__((target("avx2"))) inline void store_pe_pair(__m256i h, __m256i l, int32_t* res) {
+  const __m256i t = _mm256_hadd_epi32(h, l);
+  const __m256i u = _mm256_hadd_epi32(t, t);
+  const __m128i r = _mm_unpacklo_epi64(_mm256_castsi256_si128(u), _mm256_extracti128_si256(u, 1));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(res), r);
+}
+// G groups of two PEs known at compile time: the 2G sums stay in registers.
+template <unsigned G>
+__attribute__((target("avx2"))) void pe_sums_k3_tm8_avx2_g(const __m128i* w, const int16_t* kt,
+                                                            int32_t* res) {
+  __m256i h[G], l[G];
+  for (unsigned g = 0; g < G; ++g) h[g] = l[g] = _mm256_setzero_si256();
+  for (unsigned st = 0; st < 9; ++st) {
+    const unsigned j = 4 * (st / 3) + st % 3;
+    const __m256i a = _mm256_broadcastsi128_si256(w[j]), b = _mm256_broadcastsi128_si256(w[j + 1]);
+    const int16_t* c = kt + st * 16 * G;
+    for (unsigned g = 0; g < G; ++g) {
+      const __m256i x = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + 16 * g));
+      h[g] = _mm256_add_epi32(h[g], _mm256_madd_epi16(a, x));
+      l[g] = _mm256_add_epi32(l[g], _mm256_madd_epi16(b, x));
+    }
+  }
+  for (unsigned g = 0; g < G; ++g) store_pe_pair(h[g], l[g], res + 4 * g);
+}
 __attribute__((target("avx2"))) void pe_sums_k3_tm8_avx2(const __m128i* w, const int16_t* kt,
                                                           unsigned tn, int32_t* res) {
+  switch (tn) {
+    case 2: pe_sums_k3_tm8_avx2_g<1>(w, kt, res); return;
+    case 4: pe_sums_k3_tm8_avx2_g<2>(w, kt, res); return;
+    case 6: pe_sums_k3_tm8_avx2_g<3>(w, kt, res); return;
+    case 8: pe_sums_k3_tm8_avx2_g<4>(w, kt, res); return;
+    default: break;
+  }
   __m256i a[9], b[9];
   for (unsigned s = 0; s < 3; ++s)
     for (unsigned t = 0; t < 3; ++t) {
@@ -48,11 +81,7 @@ __attribute__((target("avx2"))) void pe_sums_k3_tm8_avx2(const __m128i* w, const
       h = _mm256_add_epi32(h, _mm256_madd_epi16(a[st], x));
       l = _mm256_add_epi32(l, _mm256_madd_epi16(b[st], x));
     }
-    // Lanes 0..3: PE n, lanes 4..7: PE n+1. Two horizontal adds leave (hi, lo, hi, lo) per half.
-    const __m256i t = _mm256_hadd_epi32(h, l);
-    const __m256i u = _mm256_hadd_epi32(t, t);
-    const __m128i r = _mm_unpacklo_epi64(_mm256_castsi256_si128(u), _mm256_extracti128_si256(u, 1));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(res + 2 * n), r);  // hi n, lo n, hi n+1, lo n+1
+    store_pe_pair(h, l, res + 2 * n);
   }
 }
 bool cpu_has_avx2() {

@@ -520,6 +520,12 @@ TEST(CnnSimdCore, DotProductEvaluationEqualsPackedDsp48Model) {
   for (auto& x : ext.kern) x = (rng() % 3 == 0) ? -128 : 127;
   cases.push_back({CnnSimdConfig::xc7z045(), ext});
   cases.push_back({CnnSimdConfig::xc7z020(), make_layer(16, 6, 10, 12, 3, cr::Pool::kNone, 12, 25)});
+  for (unsigned tn : {4u, 6u, 10u}) {  // every T_N the 256-bit path unrolls, and one it does not
+    CnnSimdConfig c = CnnSimdConfig::xc7z045();
+    c.t_n = tn;
+    c.dsp_budget = 2000;
+    cases.push_back({c, make_layer(12, 2 * tn, 8, 12, 3, cr::Pool::kNone, 12, 26 + tn)});
+  }
   cases.push_back({wide_config(5), make_layer(8, 2, 10, 12, 5, cr::Pool::kNone, 12, 23)});
   CnnSimdConfig tm4 = CnnSimdConfig::xc7z020();
   tm4.t_m = 4;
