@@ -1,4 +1,4 @@
-add_library(zvp_ip_cnn_reconf STATIC cnn_reconf_convmac.cpp cnn_reconf_core.cpp
+add_library(zvp_ip_cnn_reconf STATIC cnn_reconf_convmac.cpp cnn_reconf_core.cpp cnn_reconf_dots.cpp
                                      cnn_reconf_layout.cpp)
 target_link_libraries(zvp_ip_cnn_reconf PUBLIC zvp_sim zvp_ip_cnn_simd)
 target_include_directories(zvp_ip_cnn_reconf PUBLIC ${CMAKE_SOURCE_DIR})

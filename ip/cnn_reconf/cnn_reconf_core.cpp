@@ -5,6 +5,8 @@
 #include <cstring>
 #include <stdexcept>
 
+
+#include "ip/cnn_reconf/cnn_reconf_dots.h"
 #include "ip/cnn_simd/cnn_ref.h"
 #include "platform/sim/stats.h"
 
@@ -497,42 +499,6 @@ void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* 
   }
 }
 
-namespace {
-// Dot products of int16 vectors, exact in 32 bits (at most 392 products of an 8-bit value and an
-// 8-bit coefficient): written so that the compiler vectorises them (multiply-add of int16 pairs).
-int32_t dot(const int16_t* a, const int16_t* b, size_t n) {
-  int32_t acc = 0;
-  for (size_t i = 0; i < n; ++i) acc += int32_t{a[i]} * b[i];
-  return acc;
-}
-// out[n] = dot(win, coef + n * stride, len) for the T_N CEs; on x86-64 also compiled for AVX2
-// and AVX-512 and chosen when the program starts (the binary stays portable). Padded: len is a
-// multiple of 16 (no scalar tail).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define ZVP_CE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ZVP_CE_CLONES
-#endif
-template <bool kPadded>
-__attribute__((always_inline)) inline void ce_dots_body(const int16_t* win, const int16_t* coef, size_t stride,
-                                                        size_t len, unsigned tn, int32_t* out) {
-  if (kPadded && len % 16 != 0) __builtin_unreachable();
-  for (unsigned n = 0; n < tn; ++n) {
-    const int16_t* c = coef + n * stride;
-    int32_t acc = 0;
-    for (size_t i = 0; i < len; ++i) acc += int32_t{win[i]} * c[i];
-    out[n] = acc;
-  }
-}
-ZVP_CE_CLONES void ce_dots(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn,
-                           int32_t* out) {
-  ce_dots_body<false>(win, coef, stride, len, tn, out);
-}
-ZVP_CE_CLONES void ce_dots_padded(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn,
-                                  int32_t* out) {
-  ce_dots_body<true>(win, coef, stride, len, tn, out);
-}
-}  // namespace
 
 // The same masking as convmac_window over the RegArray in place: window row s is line K-1-s,
 // column t (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line,
@@ -549,13 +515,13 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) const {
   const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
   if (t_lo == 0 && t_hi == k - 1) {
     if (s_lo == 0 && s_hi == k - 1) {  // the whole window is inside the ifmap
-      ce_dots_padded(ra, bank, len, len, tn, out);
+      cr::ce_dots_padded(ra, bank, len, len, tn, out);
       return;
     }
     // Whole rows (d = 0): lines K-1-s_hi .. K-1-s_lo are contiguous.
     const int off = (k - 1 - s_hi) * line;
     const unsigned cnt = s_hi >= s_lo ? static_cast<unsigned>((s_hi - s_lo + 1) * line) : 0u;
-    ce_dots(ra + off, bank + off, len, cnt, tn, out);
+    cr::ce_dots(ra + off, bank + off, len, cnt, tn, out);
     return;
   }
   std::fill_n(out, tn, int32_t{0});
@@ -565,7 +531,7 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) const {
   for (int s = s_lo; s <= s_hi; ++s) {
     const int l = (k - 1 - s) * line;
     for (unsigned n = 0; n < tn; ++n)
-      out[n] += dot(ra + l + (q_lo - d) * tm, bank + n * len + l + q_lo * tm, cnt);
+      out[n] += cr::dot(ra + l + (q_lo - d) * tm, bank + n * len + l + q_lo * tm, cnt);
   }
 }
 

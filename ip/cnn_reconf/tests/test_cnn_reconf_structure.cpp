@@ -2,11 +2,14 @@
 // Table 5.3 BRAM figures (Figure 5.14), ConvMAC netlists and latencies (Figure 5.15).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <random>
 #include <set>
 
 #include "ip/cnn_reconf/cnn_reconf_convmac.h"
 #include "ip/cnn_reconf/cnn_reconf_core.h"
+#include "ip/cnn_reconf/cnn_reconf_dots.h"
 
 using namespace zvp;
 namespace crl = zvp::cnn_reconf;
@@ -121,4 +124,37 @@ TEST(CnnReconfStructure, NetlistsSumEveryProductOnce) {
         ASSERT_EQ(nl.evaluate(win, coef), 15) << "slot " << i;
       }
     }
+}
+
+// Every CE dot-product kernel the host runs (portable, AVX2, AVX-512) gives the plain sums, for
+// each T_N and the padded lengths of the patterns, on random int8 windows and coefficients
+// (including the extremes, where a wrong lane order or a lost CE would show).
+TEST(CnnReconfStructure, CeDotKernelsAgree) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> v(-128, 127);
+  const auto kernels = crl::ce_dots_padded_kernels();
+  ASSERT_FALSE(kernels.empty());
+  for (size_t len : {16u, 32u, 48u, 80u, 112u}) {
+    const size_t stride = len + 16;
+    std::vector<int16_t> win(len), coef(8 * stride);
+    for (auto& x : win) x = static_cast<int16_t>(v(rng));
+    for (auto& x : coef) x = static_cast<int16_t>(v(rng));
+    win[0] = -128;
+    coef[0] = -128;
+    for (unsigned tn = 1; tn <= 8; ++tn) {
+      int32_t want[8];
+      for (unsigned n = 0; n < tn; ++n) {
+        int64_t s = 0;
+        for (size_t i = 0; i < len; ++i) s += int64_t{win[i]} * coef[n * stride + i];
+        want[n] = static_cast<int32_t>(s);
+      }
+      for (const auto& k : kernels) {
+        int32_t got[9];
+        std::fill(std::begin(got), std::end(got), 12345);
+        k.fn(win.data(), coef.data(), stride, len, tn, got);
+        for (unsigned n = 0; n < tn; ++n) EXPECT_EQ(got[n], want[n]) << k.name << " len " << len << " tn " << tn << " CE " << n;
+        EXPECT_EQ(got[tn], 12345) << k.name << ": wrote past T_N = " << tn;
+      }
+    }
+  }
 }

@@ -1,0 +1,167 @@
+// The CEs' dot products (cnn_reconf_dots.h).
+#include "ip/cnn_reconf/cnn_reconf_dots.h"
+
+#include <cstring>
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#endif
+
+namespace zvp::cnn_reconf {
+
+int32_t dot(const int16_t* a, const int16_t* b, size_t n) {
+  int32_t acc = 0;
+  for (size_t i = 0; i < n; ++i) acc += int32_t{a[i]} * b[i];
+  return acc;
+}
+
+namespace {
+// out[n] = dot(win, coef + n * stride, len) for the T_N CEs, written so that the compiler
+// vectorises it (multiply-add of int16 pairs); on x86-64 also compiled for AVX2 and AVX-512 and
+// chosen when the program starts (the binary stays portable). Padded: len is a multiple of 16
+// (no scalar tail).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define ZVP_CE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define ZVP_CE_CLONES
+#endif
+template <bool kPadded>
+__attribute__((always_inline)) inline void ce_dots_body(const int16_t* win, const int16_t* coef, size_t stride,
+                                                        size_t len, unsigned tn, int32_t* out) {
+  if (kPadded && len % 16 != 0) __builtin_unreachable();
+  for (unsigned n = 0; n < tn; ++n) {
+    const int16_t* c = coef + n * stride;
+    int32_t acc = 0;
+    for (size_t i = 0; i < len; ++i) acc += int32_t{win[i]} * c[i];
+    out[n] = acc;
+  }
+}
+}  // namespace
+
+ZVP_CE_CLONES void ce_dots(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn,
+                           int32_t* out) {
+  ce_dots_body<false>(win, coef, stride, len, tn, out);
+}
+
+namespace {
+ZVP_CE_CLONES void ce_dots_padded_generic(const int16_t* win, const int16_t* coef, size_t stride, size_t len,
+                                          unsigned tn, int32_t* out) {
+  ce_dots_body<true>(win, coef, stride, len, tn, out);
+}
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// GCC 12's AVX-512 shuffle intrinsics start from an "undefined" vector it then reports.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// The same sums with the T_N accumulators reduced together (a transposing add tree) instead of
+// one horizontal sum per CE, which is most of the work at the RegArray's 80-112 values. Integer
+// sums: any order gives the same totals.
+// TN is a constant so that the accumulators stay in registers; CEs beyond T_N add zeros.
+template <unsigned TN>
+__attribute__((target("avx512f,avx512bw"), always_inline)) inline void avx512_tn(const int16_t* win,
+                                                                                  const int16_t* coef, size_t stride,
+                                                                                  size_t len, int32_t* out) {
+  __m512i a0 = _mm512_setzero_si512(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0;
+// Accumulator k of the first TN gets term(k); a macro, since lambdas do not take the target.
+#define ZVP_ACC_ALL(add, term) \
+  if (TN > 0) a0 = add(a0, term(0)); \
+  if (TN > 1) a1 = add(a1, term(1)); \
+  if (TN > 2) a2 = add(a2, term(2)); \
+  if (TN > 3) a3 = add(a3, term(3)); \
+  if (TN > 4) a4 = add(a4, term(4)); \
+  if (TN > 5) a5 = add(a5, term(5)); \
+  if (TN > 6) a6 = add(a6, term(6)); \
+  if (TN > 7) a7 = add(a7, term(7));
+  size_t i = 0;
+  for (; i + 32 <= len; i += 32) {
+    const __m512i w = _mm512_loadu_si512(win + i);
+#define ZVP_TERM(n) _mm512_madd_epi16(w, _mm512_loadu_si512(coef + (n) * stride + i))
+    ZVP_ACC_ALL(_mm512_add_epi32, ZVP_TERM)
+#undef ZVP_TERM
+  }
+  if (i < len) {  // the last 16 values (len is a multiple of 16)
+    const __m512i w = _mm512_maskz_loadu_epi16(0xFFFF, win + i);
+#define ZVP_TERM(n) _mm512_madd_epi16(w, _mm512_maskz_loadu_epi16(0xFFFF, coef + (n) * stride + i))
+    ZVP_ACC_ALL(_mm512_add_epi32, ZVP_TERM)
+#undef ZVP_TERM
+  }
+  const __m512i acc[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
+  // 8 x 16 lanes -> 4 vectors of two CEs' 256-bit halves added -> 2 vectors of one 128-bit lane
+  // per CE (CEs 0-3 and 4-7) -> per lane k: CE k in element 0, CE 4+k in element 1.
+  __m512i s[4];
+  for (unsigned p = 0; p < 4; ++p)
+    s[p] = _mm512_add_epi32(_mm512_shuffle_i64x2(acc[2 * p], acc[2 * p + 1], 0x44),
+                            _mm512_shuffle_i64x2(acc[2 * p], acc[2 * p + 1], 0xEE));
+  const __m512i t = _mm512_add_epi32(_mm512_shuffle_i64x2(s[0], s[1], 0x88), _mm512_shuffle_i64x2(s[0], s[1], 0xDD));
+  const __m512i u = _mm512_add_epi32(_mm512_shuffle_i64x2(s[2], s[3], 0x88), _mm512_shuffle_i64x2(s[2], s[3], 0xDD));
+  const __m512i v = _mm512_add_epi32(_mm512_unpacklo_epi32(t, u), _mm512_unpackhi_epi32(t, u));
+  const __m512i x = _mm512_add_epi32(v, _mm512_shuffle_epi32(v, _MM_PERM_BADC));
+  const __m512i r = _mm512_permutexvar_epi32(_mm512_setr_epi32(0, 4, 8, 12, 1, 5, 9, 13, 0, 0, 0, 0, 0, 0, 0, 0), x);
+  _mm512_mask_storeu_epi32(out, static_cast<__mmask16>((1u << TN) - 1), r);
+}
+template <unsigned TN>
+__attribute__((target("avx2"), always_inline)) inline void avx2_tn(const int16_t* win, const int16_t* coef,
+                                                                    size_t stride, size_t len, int32_t* out) {
+  __m256i a0 = _mm256_setzero_si256(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0;
+  for (size_t i = 0; i < len; i += 16) {
+    const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(win + i));
+#define ZVP_TERM(n) _mm256_madd_epi16(w, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(coef + (n) * stride + i)))
+    ZVP_ACC_ALL(_mm256_add_epi32, ZVP_TERM)
+#undef ZVP_TERM
+  }
+  const __m256i acc[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
+  const __m256i ab = _mm256_hadd_epi32(acc[0], acc[1]), cd = _mm256_hadd_epi32(acc[2], acc[3]);
+  const __m256i ef = _mm256_hadd_epi32(acc[4], acc[5]), gh = _mm256_hadd_epi32(acc[6], acc[7]);
+  const __m256i abcd = _mm256_hadd_epi32(ab, cd), efgh = _mm256_hadd_epi32(ef, gh);
+  const __m256i r = _mm256_add_epi32(_mm256_permute2x128_si256(abcd, efgh, 0x20),
+                                     _mm256_permute2x128_si256(abcd, efgh, 0x31));
+  alignas(32) int32_t tmp[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(tmp), r);
+  std::memcpy(out, tmp, sizeof(int32_t) * TN);
+}
+#define ZVP_TN_SWITCH(f)                      \
+  switch (tn) {                               \
+    case 8: return f<8>(win, coef, stride, len, out); \
+    case 7: return f<7>(win, coef, stride, len, out); \
+    case 6: return f<6>(win, coef, stride, len, out); \
+    case 5: return f<5>(win, coef, stride, len, out); \
+    case 4: return f<4>(win, coef, stride, len, out); \
+    case 3: return f<3>(win, coef, stride, len, out); \
+    case 2: return f<2>(win, coef, stride, len, out); \
+    default: return f<1>(win, coef, stride, len, out); \
+  }
+__attribute__((target("avx512f,avx512bw"))) void ce_dots_padded_avx512(const int16_t* win, const int16_t* coef,
+                                                                        size_t stride, size_t len, unsigned tn,
+                                                                        int32_t* out) {
+  ZVP_TN_SWITCH(avx512_tn)
+}
+__attribute__((target("avx2"))) void ce_dots_padded_avx2(const int16_t* win, const int16_t* coef, size_t stride,
+                                                          size_t len, unsigned tn, int32_t* out) {
+  ZVP_TN_SWITCH(avx2_tn)
+}
+#undef ZVP_TN_SWITCH
+#undef ZVP_ACC_ALL
+#pragma GCC diagnostic pop
+CeDotsFn pick_ce_dots_padded() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512bw")) return ce_dots_padded_avx512;
+  if (__builtin_cpu_supports("avx2")) return ce_dots_padded_avx2;
+  return ce_dots_padded_generic;
+}
+#else
+CeDotsFn pick_ce_dots_padded() { return ce_dots_padded_generic; }
+#endif
+}  // namespace
+
+const CeDotsFn ce_dots_padded = pick_ce_dots_padded();
+
+std::vector<CeDotsKernel> ce_dots_padded_kernels() {
+  std::vector<CeDotsKernel> k{{"generic", ce_dots_padded_generic}};
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) k.push_back({"avx2", ce_dots_padded_avx2});
+  if (__builtin_cpu_supports("avx512bw")) k.push_back({"avx512", ce_dots_padded_avx512});
+#endif
+  return k;
+}
+
+}  // namespace zvp::cnn_reconf
