@@ -280,6 +280,7 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
     kdot_m_[b] = static_cast<uint8_t>(m);
   }
   for (auto& bank : kdot_) bank.assign(static_cast<size_t>(cfg_.t_n) * ra_pad_len_, 0);
+  bord_.assign(ra_pad_len_, 0);
   for (auto& bank : kbank_) std::fill(bank.begin(), bank.end(), int16_t{0});
   kbank_full_[0] = kbank_full_[1] = false;
   kl_step_ = kl_bytes_ = 0;
@@ -500,12 +501,14 @@ void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* 
 }
 
 
-// The same masking as convmac_window over the RegArray in place: window row s is line K-1-s,
-// column t (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line,
-// so a row's valid columns are one contiguous range of words in both, the coefficients d =
-// x0+K-1-j words further (the right padding). Each CE's total in out[n] (the sums are exact in
-// 32 bits: see dot).
-void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) const {
+// The same masking as convmac_window over the RegArray: window row s is line K-1-s, column t
+// (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line, so a row's
+// valid columns are one contiguous range of words in both, the coefficients d = x0+K-1-j words
+// further (the right padding). A window inside the ifmap is one dot product per CE over the
+// RegArray as it stands; a border window's valid words are copied to where their coefficients
+// are, in a zeroed copy (bord_), and go through the same kernel. Each CE's total in out[n] (the
+// sums are exact in 32 bits: see cnn_reconf_dots.h).
+void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
   const int k = static_cast<int>(lp_.k), tm = static_cast<int>(tm_), line = k * tm;
   const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
   const unsigned tn = cfg_.t_n, len = ra_pad_len_;
@@ -513,26 +516,23 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) const {
   const int16_t* bank = kdot_[ws_ & 1].data();
   const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
   const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
-  if (t_lo == 0 && t_hi == k - 1) {
-    if (s_lo == 0 && s_hi == k - 1) {  // the whole window is inside the ifmap
-      cr::ce_dots_padded(ra, bank, len, len, tn, out);
-      return;
-    }
-    // Whole rows (d = 0): lines K-1-s_hi .. K-1-s_lo are contiguous.
-    const int off = (k - 1 - s_hi) * line;
-    const unsigned cnt = s_hi >= s_lo ? static_cast<unsigned>((s_hi - s_lo + 1) * line) : 0u;
-    cr::ce_dots(ra + off, bank + off, len, cnt, tn, out);
+  if (s_lo == 0 && s_hi == k - 1 && t_lo == 0 && t_hi == k - 1) {  // the whole window is inside
+    cr::ce_dots_padded(ra, bank, len, len, tn, out);
     return;
   }
-  std::fill_n(out, tn, int32_t{0});
-  if (t_lo > t_hi) return;
+  if (s_lo > s_hi || t_lo > t_hi) {
+    std::fill_n(out, tn, int32_t{0});
+    return;
+  }
+  int16_t* bd = bord_.data();
+  std::fill_n(bd, len, int16_t{0});
   const int d = x0 + k - 1 - j, q_lo = k - 1 - t_hi;
-  const unsigned cnt = static_cast<unsigned>((t_hi - t_lo + 1) * tm);
+  const size_t bytes = static_cast<size_t>((t_hi - t_lo + 1) * tm) * sizeof(int16_t);
   for (int s = s_lo; s <= s_hi; ++s) {
     const int l = (k - 1 - s) * line;
-    for (unsigned n = 0; n < tn; ++n)
-      out[n] += cr::dot(ra + l + (q_lo - d) * tm, bank + n * len + l + q_lo * tm, cnt);
+    std::memcpy(bd + l + q_lo * tm, ra + l + (q_lo - d) * tm, bytes);
   }
+  cr::ce_dots_padded(bd, bank, len, len, tn, out);
 }
 
 void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, unsigned ng) {

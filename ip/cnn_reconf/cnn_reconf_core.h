@@ -173,7 +173,7 @@ class CnnReconfCore final : public Tickable {
   // The T_N CE totals of the window at (y0, x0), newest column j, into `out` (T_N): through the
   // ConvMAC slots (netlist_eval, mv ifmaps valid) or as dense dot products.
   void convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out);
-  void dot_window(int y0, int x0, int j, int32_t* out) const;
+  void dot_window(int y0, int x0, int j, int32_t* out);
   void advance_window_pointer();
   void update_window_need();
   void pipeline_exit(uint64_t cycle);
@@ -233,6 +233,7 @@ class CnnReconfCore final : public Tickable {
   std::vector<int16_t> kdot_[2];     // [T_N][ra_pad_len_]
   std::vector<uint16_t> kdot_dest_;  // byte of the stream block -> kdot_ index
   std::vector<uint8_t> kdot_m_;      // byte of the stream block -> its ifmap m in the group
+  std::vector<int16_t> bord_;        // a border window's valid words, zeros elsewhere (ra_pad_len_)
 
   // Pipeline: ConvMAC stage (lat_cm_) then final chain + Ofmaps store + ReLU (lat_tail_). Both
   // advance together, so a window is one token in a ring of lat_cm_ + lat_tail_ slots with the

@@ -9,44 +9,24 @@
 
 namespace zvp::cnn_reconf {
 
-int32_t dot(const int16_t* a, const int16_t* b, size_t n) {
-  int32_t acc = 0;
-  for (size_t i = 0; i < n; ++i) acc += int32_t{a[i]} * b[i];
-  return acc;
-}
-
 namespace {
-// out[n] = dot(win, coef + n * stride, len) for the T_N CEs, written so that the compiler
-// vectorises it (multiply-add of int16 pairs); on x86-64 also compiled for AVX2 and AVX-512 and
-// chosen when the program starts (the binary stays portable). Padded: len is a multiple of 16
-// (no scalar tail).
+// The portable kernel, written so that the compiler vectorises it (multiply-add of int16 pairs);
+// on x86-64 GCC also cloned for x86-64-v3 and -v4 (the binary stays portable). len is a multiple
+// of 16: no scalar tail.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define ZVP_CE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define ZVP_CE_CLONES
 #endif
-template <bool kPadded>
-__attribute__((always_inline)) inline void ce_dots_body(const int16_t* win, const int16_t* coef, size_t stride,
-                                                        size_t len, unsigned tn, int32_t* out) {
-  if (kPadded && len % 16 != 0) __builtin_unreachable();
+ZVP_CE_CLONES void ce_dots_padded_generic(const int16_t* win, const int16_t* coef, size_t stride, size_t len,
+                                          unsigned tn, int32_t* out) {
+  if (len % 16 != 0) __builtin_unreachable();
   for (unsigned n = 0; n < tn; ++n) {
     const int16_t* c = coef + n * stride;
     int32_t acc = 0;
     for (size_t i = 0; i < len; ++i) acc += int32_t{win[i]} * c[i];
     out[n] = acc;
   }
-}
-}  // namespace
-
-ZVP_CE_CLONES void ce_dots(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn,
-                           int32_t* out) {
-  ce_dots_body<false>(win, coef, stride, len, tn, out);
-}
-
-namespace {
-ZVP_CE_CLONES void ce_dots_padded_generic(const int16_t* win, const int16_t* coef, size_t stride, size_t len,
-                                          unsigned tn, int32_t* out) {
-  ce_dots_body<true>(win, coef, stride, len, tn, out);
 }
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 // GCC 12's AVX-512 shuffle intrinsics start from an "undefined" vector it then reports.

@@ -9,11 +9,8 @@
 
 namespace zvp::cnn_reconf {
 
-// Sum of a[i] * b[i], i < n.
-int32_t dot(const int16_t* a, const int16_t* b, size_t n);
-// out[n] = dot(win, coef + n * stride, len) for the tn (1..8) CEs.
-void ce_dots(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn, int32_t* out);
-// The same for len a multiple of 16, with the fastest kernel of the host (chosen at start-up).
+// out[n] = sum of win[i] * coef[n * stride + i], i < len, for the tn (1..8) CEs; len is a multiple
+// of 16. The fastest kernel of the host, chosen at start-up.
 using CeDotsFn = void (*)(const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn,
                           int32_t* out);
 extern const CeDotsFn ce_dots_padded;
