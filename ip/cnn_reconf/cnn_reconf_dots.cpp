@@ -36,8 +36,9 @@ ZVP_CE_CLONES void ce_dots_padded_generic(const int16_t* win, const int16_t* coe
 // one horizontal sum per CE, which is most of the work at the RegArray's 80-112 values. Integer
 // sums: any order gives the same totals.
 // TN is a constant so that the accumulators stay in registers; CEs beyond T_N add zeros.
+// AVX512-VNNI: the multiply-add of int16 pairs and the accumulation in one instruction (vpdpwssd).
 template <unsigned TN>
-__attribute__((target("avx512f,avx512bw"), always_inline)) inline void avx512_tn(const int16_t* win,
+__attribute__((target("avx512f,avx512bw,avx512vnni"), always_inline)) inline void avx512_tn(const int16_t* win,
                                                                                   const int16_t* coef, size_t stride,
                                                                                   size_t len, int32_t* out) {
   __m512i a0 = _mm512_setzero_si512(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0;
@@ -51,19 +52,21 @@ __attribute__((target("avx512f,avx512bw"), always_inline)) inline void avx512_tn
   if (TN > 5) a5 = add(a5, term(5)); \
   if (TN > 6) a6 = add(a6, term(6)); \
   if (TN > 7) a7 = add(a7, term(7));
+#define ZVP_MAC512(acc, c) _mm512_dpwssd_epi32(acc, w, c)
   size_t i = 0;
   for (; i + 32 <= len; i += 32) {
     const __m512i w = _mm512_loadu_si512(win + i);
-#define ZVP_TERM(n) _mm512_madd_epi16(w, _mm512_loadu_si512(coef + (n) * stride + i))
-    ZVP_ACC_ALL(_mm512_add_epi32, ZVP_TERM)
+#define ZVP_TERM(n) _mm512_loadu_si512(coef + (n) * stride + i)
+    ZVP_ACC_ALL(ZVP_MAC512, ZVP_TERM)
 #undef ZVP_TERM
   }
   if (i < len) {  // the last 16 values (len is a multiple of 16)
     const __m512i w = _mm512_maskz_loadu_epi16(0xFFFF, win + i);
-#define ZVP_TERM(n) _mm512_madd_epi16(w, _mm512_maskz_loadu_epi16(0xFFFF, coef + (n) * stride + i))
-    ZVP_ACC_ALL(_mm512_add_epi32, ZVP_TERM)
+#define ZVP_TERM(n) _mm512_maskz_loadu_epi16(0xFFFF, coef + (n) * stride + i)
+    ZVP_ACC_ALL(ZVP_MAC512, ZVP_TERM)
 #undef ZVP_TERM
   }
+#undef ZVP_MAC512
   const __m512i acc[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
   // 8 x 16 lanes -> 4 vectors of two CEs' 256-bit halves added -> 2 vectors of one 128-bit lane
   // per CE (CEs 0-3 and 4-7) -> per lane k: CE k in element 0, CE 4+k in element 1.
@@ -109,9 +112,8 @@ __attribute__((target("avx2"), always_inline)) inline void avx2_tn(const int16_t
     case 2: return f<2>(win, coef, stride, len, out); \
     default: return f<1>(win, coef, stride, len, out); \
   }
-__attribute__((target("avx512f,avx512bw"))) void ce_dots_padded_avx512(const int16_t* win, const int16_t* coef,
-                                                                        size_t stride, size_t len, unsigned tn,
-                                                                        int32_t* out) {
+__attribute__((target("avx512f,avx512bw,avx512vnni"))) void ce_dots_padded_avx512(
+    const int16_t* win, const int16_t* coef, size_t stride, size_t len, unsigned tn, int32_t* out) {
   ZVP_TN_SWITCH(avx512_tn)
 }
 __attribute__((target("avx2"))) void ce_dots_padded_avx2(const int16_t* win, const int16_t* coef, size_t stride,
@@ -123,7 +125,7 @@ __attribute__((target("avx2"))) void ce_dots_padded_avx2(const int16_t* win, con
 #pragma GCC diagnostic pop
 CeDotsFn pick_ce_dots_padded() {
   __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512bw")) return ce_dots_padded_avx512;
+  if (__builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vnni")) return ce_dots_padded_avx512;
   if (__builtin_cpu_supports("avx2")) return ce_dots_padded_avx2;
   return ce_dots_padded_generic;
 }
@@ -139,7 +141,8 @@ std::vector<CeDotsKernel> ce_dots_padded_kernels() {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx2")) k.push_back({"avx2", ce_dots_padded_avx2});
-  if (__builtin_cpu_supports("avx512bw")) k.push_back({"avx512", ce_dots_padded_avx512});
+  if (__builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vnni"))
+    k.push_back({"avx512-vnni", ce_dots_padded_avx512});
 #endif
   return k;
 }
