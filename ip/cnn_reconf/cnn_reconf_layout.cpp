@@ -88,11 +88,22 @@ LayerStreamer::LayerStreamer(AxisFifo& ifmap, AxisFifo& kernel, const CnnReconfL
       in_interval_(in_interval),
       k_interval_(k_interval),
       in_start_(in_start),
-      k_start_(k_start) {}
+      k_start_(k_start) {
+  iwords_.resize(mgs_ * fbeats_);
+  for (unsigned mg = 0; mg < mgs_; ++mg)
+    for (uint64_t q = 0; q < fbeats_; ++q) iwords_[mg * fbeats_ + q] = ifmap_beat(maps_, l_, c_, mg, q).data[0];
+  keep_full_ = ifmap_beat(maps_, l_, c_, 0, 0).keep;
+  keep_end_ = ifmap_beat(maps_, l_, c_, 0, fbeats_ - 1).keep;
+}
 
 void LayerStreamer::tick(uint64_t cycle) {
   if (!ifmap_done() && cycle >= in_start_ && cycle >= in_next_ && in_.can_push()) {
-    in_.try_push(ifmap_beat(maps_, l_, c_, img_, iq_));
+    AxisBeat b;  // = ifmap_beat(maps_, l_, c_, img_, iq_)
+    b.data[0] = iwords_[img_ * fbeats_ + iq_];
+    b.last = iq_ + 1 == fbeats_;
+    b.keep = b.last ? keep_end_ : keep_full_;
+    b.dest = static_cast<uint8_t>(img_);
+    in_.try_push(b);
     if (first_ifmap_cycle == kNever) first_ifmap_cycle = cycle;
     last_ifmap_cycle = cycle;
     ++ifmap_beats_sent;

@@ -38,8 +38,9 @@ unsigned kernel_step_beats(const CnnReconfLayer& l, const CnnReconfConfig& c);
 std::vector<uint8_t> decode_ofmaps(const std::vector<AxisBeat>& beats, const CnnReconfLayer& l,
                                    const CnnReconfConfig& c);
 
-// Streams the ifmap frames and the weight blocks of a layer in step order, computing each beat
-// when it is sent. One beat every `interval` cycles from `start` on each channel.
+// Streams the ifmap frames and the weight blocks of a layer in step order. The ifmap frames of the
+// M groups are packed once (each is sent again for every ofmap group), the weight beats are
+// computed when they are sent. One beat every `interval` cycles from `start` on each channel.
 class LayerStreamer final : public Tickable {
  public:
   LayerStreamer(AxisFifo& ifmap, AxisFifo& kernel, const CnnReconfLayer& l, const CnnReconfConfig& c,
@@ -66,6 +67,8 @@ class LayerStreamer final : public Tickable {
   unsigned is_ = 0, ks_ = 0, kq_ = 0;
   unsigned img_ = 0, kmg_ = 0, kng_ = 0;  // ifmap group of frame is_, groups of step ks_
   uint64_t iq_ = 0;
+  std::vector<uint64_t> iwords_;   // [group][beat] ifmap data words
+  uint64_t keep_full_ = 0, keep_end_ = 0;  // keep of a frame's beats and of its last one
 };
 
 struct LayerRun {
