@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 PKGS="build-essential cmake pkg-config ccache libsystemc-dev libopencv-core-dev libopencv-imgproc-dev \
-libopencv-imgcodecs-dev libeigen3-dev libboost-program-options-dev libgtest-dev nlohmann-json3-dev python3-matplotlib \
+libopencv-imgcodecs-dev libpng-dev libeigen3-dev libboost-program-options-dev libgtest-dev nlohmann-json3-dev python3-matplotlib \
 gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib libunicorn-dev libcapstone-dev"
 BUILD_DIR=${BUILD_DIR:-build}
 JOBS=${JOBS:-$(nproc)}

@@ -25,7 +25,15 @@ if(NOT nlohmann_json_FOUND)
   message(FATAL_ERROR "nlohmann_json not found: install the Debian package 'nlohmann-json3-dev'")
 endif()
 
-# OpenCV: the split -dev packages ship neither the CMake config nor opencv4.pc.
+pkg_check_modules(PNG IMPORTED_TARGET libpng)
+if(NOT PNG_FOUND)
+  message(FATAL_ERROR "libpng not found (libpng.pc): install the Debian package 'libpng-dev'")
+endif()
+
+# OpenCV: the split -dev packages ship neither the CMake config nor opencv4.pc. The programs use
+# core and imgproc (zvp_opencv); only the tests read images through imgcodecs
+# (zvp_opencv_codecs), as a reference for platform/sim/image_read: the codecs load about 140
+# shared libraries at start-up.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4)
 find_library(OPENCV_CORE_LIB opencv_core)
 find_library(OPENCV_IMGPROC_LIB opencv_imgproc)
@@ -35,4 +43,6 @@ if(NOT OPENCV_INCLUDE_DIR OR NOT OPENCV_CORE_LIB OR NOT OPENCV_IMGPROC_LIB OR NO
 endif()
 add_library(zvp_opencv INTERFACE)
 target_include_directories(zvp_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
-target_link_libraries(zvp_opencv INTERFACE ${OPENCV_IMGCODECS_LIB} ${OPENCV_IMGPROC_LIB} ${OPENCV_CORE_LIB})
+target_link_libraries(zvp_opencv INTERFACE ${OPENCV_IMGPROC_LIB} ${OPENCV_CORE_LIB})
+add_library(zvp_opencv_codecs INTERFACE)
+target_link_libraries(zvp_opencv_codecs INTERFACE zvp_opencv ${OPENCV_IMGCODECS_LIB})

@@ -3,7 +3,7 @@
 # their input frames, design build and rate report in scenarios/common/cca_scenario.*.
 if(TARGET zvp_ip_axi_dma_sc AND (TARGET zvp_ip_cca_2dtable_sc OR TARGET zvp_ip_cca_onescan_sc))
   add_library(zvp_cca_scenario STATIC common/cca_scenario.cpp)
-  target_link_libraries(zvp_cca_scenario PUBLIC zvp_design zvp_opencv)
+  target_link_libraries(zvp_cca_scenario PUBLIC zvp_design zvp_image zvp_opencv)
   target_include_directories(zvp_cca_scenario PUBLIC ${CMAKE_SOURCE_DIR})
   target_compile_definitions(zvp_cca_scenario PRIVATE ZVP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                      ZVP_ARM_FIRMWARE_DIR="${ZVP_ARM_FIRMWARE_DIR}")

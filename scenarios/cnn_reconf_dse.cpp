@@ -28,13 +28,13 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ip/cnn_reconf/cnn_reconf_convmac.h"
 #include "ip/cnn_reconf/cnn_reconf_core.h"
 #include "ip/cnn_reconf/cnn_reconf_layout.h"
 #include "platform/sc/scenario.h"
+#include "platform/sim/image_read.h"
 
 namespace {
 
@@ -201,7 +201,10 @@ class Dse final : public Scenario {
     cv::putText(img, "filled: cycle core", {W - R + 20, T + 170}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0});
     cv::putText(img, "open: structural model", {W - R + 20, T + 190}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0});
     cv::putText(img, "lines: one T_N, T_M 2..64", {W - R + 20, T + 210}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {0, 0, 0});
-    if (!cv::imwrite(png_, img)) throw std::runtime_error("cnn_reconf_dse: cannot write '" + png_ + "'");
+    Image out;
+    out.width = W, out.height = H, out.channels = 3;
+    out.data.assign(img.data, img.data + img.total() * 3);
+    if (!write_png(png_, out)) throw std::runtime_error("cnn_reconf_dse: cannot write '" + png_ + "'");
   }
 
   ScenarioEnv& env_;

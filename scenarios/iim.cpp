@@ -25,7 +25,6 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "firmware/apps/iim/iim_abi.h"
@@ -197,8 +196,9 @@ std::vector<uint8_t> IimScenario::make_image(Config& c) const {
     for (uint32_t y = 0; y < n; ++y)
       for (uint32_t x = 0; x < m; ++x) img[size_t(y) * m + x] = static_cast<uint8_t>(x + 3 * y);
   } else {
-    cv::Mat g = read_image_quietly(path_, cv::IMREAD_GRAYSCALE);
-    if (g.empty()) c.fail("frame.path", "'" + path_ + "' cannot be read as an image");
+    Image file = read_image(path_, ImageLoad::kGrey);
+    if (file.empty()) c.fail("frame.path", "'" + path_ + "' cannot be read as an image (PNG, PGM or PPM)");
+    cv::Mat g(int(file.height), int(file.width), CV_8UC1, file.data.data());
     cv::resize(g, g, cv::Size(int(m), int(n)), 0, 0, cv::INTER_AREA);
     for (uint32_t y = 0; y < n; ++y)
       for (uint32_t x = 0; x < m; ++x) img[size_t(y) * m + x] = g.at<uint8_t>(int(y), int(x));

@@ -19,7 +19,6 @@
 #include <memory>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "firmware/apps/stereo/stereo_abi.h"
@@ -42,10 +41,10 @@ using namespace zvp;
 constexpr uint64_t kBufAlign = 1u << 20;
 
 std::vector<uint8_t> load_grey(Config& c, const std::string& key, const std::string& path, int* w, int* h) {
-  cv::Mat m = read_image_quietly(path, cv::IMREAD_GRAYSCALE);
-  if (m.empty()) c.fail(key, "cannot read image file '" + path + "' (an 8-bit image: PNG, PGM ...)");
-  *w = m.cols, *h = m.rows;
-  return std::vector<uint8_t>(m.data, m.data + m.total());
+  Image m = read_image(path, ImageLoad::kGrey);
+  if (m.empty()) c.fail(key, "cannot read image file '" + path + "' (an 8-bit image: PNG, PGM or PPM)");
+  *w = static_cast<int>(m.width), *h = static_cast<int>(m.height);
+  return std::move(m.data);
 }
 
 class StereoSystem final : public Scenario {

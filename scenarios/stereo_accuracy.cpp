@@ -12,8 +12,6 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "ip/stereo/stereo_algo.h"
 #include "platform/sc/scenario.h"
 #include "platform/sim/image_read.h"
@@ -79,9 +77,9 @@ class StereoAccuracy final : public Scenario {
     for (const Set& s : sets_)
       for (const char* f : {"left", "right", "gt", "nonocc", "all", "disc"}) {
         const std::string p = dir_ + "/" + s.name + "_" + f + ".png";
-        cv::Mat m = read_image_quietly(p, cv::IMREAD_GRAYSCALE);
+        Image m = read_image(p, ImageLoad::kGrey);
         if (m.empty()) c.fail("accuracy.data_dir", "cannot read image file '" + p + "'");
-        imgs_[std::string(s.name) + "_" + f] = m;
+        imgs_[std::string(s.name) + "_" + f] = std::move(m);
       }
     std::ifstream in(table_);
     if (!in) c.fail("accuracy.paper_table", "cannot read '" + table_ + "'");
@@ -121,17 +119,16 @@ class StereoAccuracy final : public Scenario {
         unsigned n_sim = 0, n_paper = 0;
         for (const Set& s : sets_) {
           const std::string k = s.name;
-          const cv::Mat& L = imgs_[k + "_left"];
-          const cv::Mat& R = imgs_[k + "_right"];
+          const Image& L = imgs_[k + "_left"];
+          const Image& R = imgs_[k + "_right"];
           StereoParams p;
           p.wt = wt, p.w = w, p.dmin = 0, p.dmax = s.ndisp - 1;
           env_.report_progress(k + " WT=" + std::to_string(wt) + " W=" + std::to_string(w));
           std::vector<uint32_t> score;
-          auto disp = stereo_disparity(L.data, R.data, L.cols, L.rows, p, &score);
-          if (refine_) disp = stereo_refine(disp, &score, L.cols, L.rows, ropt_);
+          auto disp = stereo_disparity(L.data.data(), R.data.data(), L.width, L.height, p, &score);
+          if (refine_) disp = stereo_refine(disp, &score, L.width, L.height, ropt_);
           auto vec = [&](const char* f) {
-            const cv::Mat& m = imgs_[k + "_" + f];
-            return std::vector<uint8_t>(m.data, m.data + m.total());
+            return imgs_[k + "_" + f].data;
           };
           const auto gt = vec("gt");
           tab << (wt < 10 ? " " : "") << wt << " " << (w < 10 ? " " : "") << w << " " << k;
@@ -180,7 +177,7 @@ class StereoAccuracy final : public Scenario {
   std::vector<unsigned> wts_, ws_;
   bool refine_ = true, diagonal_ = false;
   StereoRefineOptions ropt_;
-  std::map<std::string, cv::Mat> imgs_;
+  std::map<std::string, Image> imgs_;
   std::map<std::string, double> paper_;
 };
 

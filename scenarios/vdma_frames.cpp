@@ -72,7 +72,7 @@ class VdmaFrames final : public Scenario {
       try {
         a.args[cam_name_]["luma"] = load_luma(image, p_.width, p_.height);
       } catch (const std::exception& e) {
-        c.fail("camera.image", std::string(e.what()) + "; accepted an image file OpenCV decodes (PNG, PGM, JPEG, ...)");
+        c.fail("camera.image", std::string(e.what()) + "; accepted a PNG, PGM or PPM file");
       }
     }
     c.add_default("bd.clock.cam.mhz", num(cam_mhz), "camera.pclk_mhz");

@@ -15,16 +15,19 @@ function(zvp_add_test src)
 endfunction()
 
 file(GLOB _unit_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+list(FILTER _unit_tests EXCLUDE REGEX "test_image_read[.]cpp$")
 foreach(_t ${_unit_tests})
   zvp_add_test(${_t} zvp_sim)
 endforeach()
+# The image reader against OpenCV's decoders as the reference.
+zvp_add_test(${CMAKE_CURRENT_SOURCE_DIR}/unit/test_image_read.cpp zvp_image zvp_opencv_codecs)
 
 # Tests that live beside an IP: ip/<name>/tests/*.cpp, linked to zvp_ip_<name>.
 foreach(_ip ${ZVP_IP_LIST})
   set(_d ${CMAKE_SOURCE_DIR}/ip/${_ip})
   file(GLOB _ip_tests ${_d}/tests/*.cpp)
   foreach(_t ${_ip_tests})
-    zvp_add_test(${_t} zvp_ip_${_ip} zvp_sim zvp_opencv)
+    zvp_add_test(${_t} zvp_ip_${_ip} zvp_sim zvp_image zvp_opencv_codecs)
   endforeach()
 endforeach()
 
@@ -47,7 +50,7 @@ file(GLOB _platform_tests ${CMAKE_CURRENT_SOURCE_DIR}/platform/test_*.cpp)
 foreach(_t ${_platform_tests})
   get_filename_component(_name ${_t} NAME_WE)
   add_executable(${_name} ${_t} $<TARGET_OBJECTS:zvp_sc_test_main>)
-  target_link_libraries(${_name} PRIVATE ${_zvp_all_libs} zvp_platform zvp_opencv GTest::gtest)
+  target_link_libraries(${_name} PRIVATE ${_zvp_all_libs} zvp_platform zvp_image zvp_opencv_codecs GTest::gtest)
   target_compile_definitions(${_name} PRIVATE ZVP_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
                                               ZVP_ARM_FIRMWARE_DIR="${ZVP_ARM_FIRMWARE_DIR}")
   # The ISS tests run the ARM firmware (empty ZVP_ARM_FIRMWARE_DIR without the cross toolchain).

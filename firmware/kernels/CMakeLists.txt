@@ -10,7 +10,7 @@ if(ZVP_BUILD_TESTS)
   foreach(_t ${_fw_tests})
     get_filename_component(_name ${_t} NAME_WE)
     add_executable(${_name} ${_t})
-    target_link_libraries(${_name} PRIVATE zvp_fw_kernels zvp_opencv GTest::gtest_main)
+    target_link_libraries(${_name} PRIVATE zvp_fw_kernels zvp_opencv_codecs GTest::gtest_main)
     # The refinement is checked against the golden model of the stereo IP when it is built.
     if(TARGET zvp_ip_stereo)
       target_link_libraries(${_name} PRIVATE zvp_ip_stereo)

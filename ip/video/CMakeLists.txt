@@ -1,5 +1,5 @@
 add_library(zvp_ip_video STATIC video_core.cpp video_image.cpp)
-target_link_libraries(zvp_ip_video PUBLIC zvp_sim zvp_opencv)
+target_link_libraries(zvp_ip_video PUBLIC zvp_sim zvp_image zvp_opencv)
 
 # SystemC side (IIC register slave, config readers).
 add_library(zvp_ip_video_sc STATIC video.cpp video_block.cpp)

@@ -1,6 +1,5 @@
 #include "ip/video/video_image.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <stdexcept>
@@ -10,8 +9,9 @@
 namespace zvp {
 
 std::vector<uint8_t> load_luma(const std::string& path, unsigned width, unsigned height) {
-  cv::Mat m = read_image_quietly(path, cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw std::runtime_error("'" + path + "' cannot be decoded as an image");
+  Image img = read_image(path, ImageLoad::kGrey);
+  if (img.empty()) throw std::runtime_error("'" + path + "' cannot be decoded as an image");
+  cv::Mat m(int(img.height), int(img.width), CV_8UC1, img.data.data());
   if (m.cols != int(width) || m.rows != int(height))
     cv::resize(m, m, cv::Size(int(width), int(height)), 0, 0, cv::INTER_AREA);
   std::vector<uint8_t> y(size_t(width) * height);

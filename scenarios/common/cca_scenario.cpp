@@ -6,7 +6,6 @@
 #include <random>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "platform/sim/image_read.h"
@@ -138,8 +137,9 @@ CcaFrames make_cca_frames(Config& c, const CcaFrameKeys& k, unsigned w, unsigned
       char file[16];
       std::snprintf(file, sizeof file, "%05u.png", idx);
       const std::string path = k.gtsrb_dir + "/" + file;
-      cv::Mat img = read_image_quietly(path, cv::IMREAD_COLOR);
-      if (img.empty()) c.fail("app.gtsrb_dir", "cannot read " + path + " (expects 00000.png .. 00019.png)");
+      Image sign = read_image(path, ImageLoad::kColour);
+      if (sign.empty()) c.fail("app.gtsrb_dir", "cannot read " + path + " (expects 00000.png .. 00019.png)");
+      const cv::Mat img(int(sign.height), int(sign.width), CV_8UC3, sign.data.data());
       const unsigned sw = unsigned(img.cols) * k.gtsrb_scale, sh = unsigned(img.rows) * k.gtsrb_scale;
       if (sw > w || sh > h) c.fail("app.gtsrb_scale", "the scaled sign does not fit the frame");
       const unsigned x0 = rng() % (w - sw + 1), y0 = rng() % (h - sh + 1);
@@ -150,8 +150,9 @@ CcaFrames make_cca_frames(Config& c, const CcaFrameKeys& k, unsigned w, unsigned
     } else if (k.input == "gtsrb_list") {
       const SignEntry& e = signs[i % signs.size()];
       const std::string path = list_dir + "/" + e.file;
-      cv::Mat img = read_image_quietly(path, cv::IMREAD_COLOR);
-      if (img.empty()) c.fail("app.gtsrb_list", "cannot read " + path);
+      Image sign = read_image(path, ImageLoad::kColour);
+      if (sign.empty()) c.fail("app.gtsrb_list", "cannot read " + path);
+      const cv::Mat img(int(sign.height), int(sign.width), CV_8UC3, sign.data.data());
       if (e.width > w || e.height > h)
         c.fail("app.gtsrb_list", e.file + ": " + std::to_string(e.width) + "x" + std::to_string(e.height) +
                                      " does not fit the frame");
@@ -161,12 +162,10 @@ CcaFrames make_cca_frames(Config& c, const CcaFrameKeys& k, unsigned w, unsigned
       place_sign(f, w, big, x0, y0, k.chroma, fgv);
       name = e.file;
     } else {  // pgm
-      cv::Mat img = read_image_quietly(k.pgm, cv::IMREAD_UNCHANGED);
-      if (img.empty() || img.depth() != CV_8U || img.channels() != 1)
-        c.fail("app.pgm", "'" + k.pgm + "' is not a readable 8-bit single-channel image");
-      std::vector<uint8_t> v;
-      for (int r = 0; r < img.rows; ++r) v.insert(v.end(), img.ptr<uint8_t>(r), img.ptr<uint8_t>(r) + img.cols);
-      pgm(v, unsigned(img.cols), unsigned(img.rows), f);
+      Image img = read_image(k.pgm, ImageLoad::kAsStored);
+      if (img.empty() || img.channels != 1)
+        c.fail("app.pgm", "'" + k.pgm + "' is not a readable 8-bit single-channel image (PGM or grey PNG)");
+      pgm(img.data, img.width, img.height, f);
       name = k.pgm;
     }
     out.px.push_back(std::move(f));
