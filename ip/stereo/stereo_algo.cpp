@@ -1,11 +1,24 @@
 // Reference model of the stereo algorithm of thesis section 3.2 (equations 4-6) with the
-// arithmetic of Figures 3.9, 3.12 and 3.13. Straightforward on purpose: it is the golden model.
+// arithmetic of Figures 3.9, 3.12 and 3.13. It is the golden model: its own code, not the core's.
+// The host build streams the images once and runs the loops over the disparity levels on the
+// vector unit (integer sums: the same results on every variant);
+// StereoAlgo.StreamedModelEqualsTheDirectFormulas holds it to the formulas evaluated one pixel
+// and one disparity at a time.
 #include "ip/stereo/stereo_algo.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
+
+#if !defined(__arm__)
+#include <cstring>
+
+#include "platform/sim/simd_clones.h"
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+#endif
 
 namespace zvp {
 
@@ -80,6 +93,9 @@ uint64_t stereo_ufixed_div(uint64_t num, uint64_t den, unsigned int_bits, unsign
   return quotient & mask;
 }
 
+#if defined(__arm__)
+// The 32-bit ARM build (the stereo program of the ISS, firmware/arm) keeps the plain loops: its
+// code, and with it the simulated timing of that program, stays as it is.
 std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right, unsigned width,
                                       unsigned height, const StereoParams& p,
                                       std::vector<uint32_t>* score) {
@@ -252,6 +268,245 @@ std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right,
   }
   return disp;
 }
+
+#else
+namespace {
+// stereo_weight as conditional assignments (no branches: the loops over it vectorise).
+inline unsigned weight_of(unsigned abs_diff) {
+  const unsigned q = (abs_diff & 0xFFu) >> 2;  // diff_n = deltac >> 2, 6 bits
+  unsigned w = 16;
+  w = q >= 1 ? 12u : w;
+  w = q >= 2 ? 8u : w;
+  w = q >= 4 ? 4u : w;
+  w = q >= 8 ? 2u : w;
+  w = q >= 12 ? 1u : w;
+  w = q >= 16 ? 0u : w;
+  return w;
+}
+
+// kLanes = 16 values as one vector (GCC's vector extension: the operations are those of the
+// elements, the compiler maps them to the vector unit of the target).
+using U16s = uint16_t __attribute__((vector_size(32)));
+using U32s = uint32_t __attribute__((vector_size(64)));
+
+// Sum of |a[i] - b[i]| over n bytes, n a multiple of 16 (SSE2's sum of absolute differences on
+// x86-64).
+inline unsigned sum_abs_diff(const uint8_t* a, const uint8_t* b, int n) {
+#if defined(__SSE2__)
+  __m128i acc = _mm_setzero_si128();
+  for (int i = 0; i < n; i += 16)
+    acc = _mm_add_epi64(acc, _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a + i)),
+                                          _mm_loadu_si128(reinterpret_cast<const __m128i*>(b + i))));
+  return static_cast<unsigned>(_mm_cvtsi128_si32(acc) + _mm_extract_epi16(acc, 4));
+#else
+  unsigned sum = 0;
+  for (int i = 0; i < n; ++i) sum += static_cast<unsigned>(std::abs(a[i] - b[i]));
+  return sum;
+#endif
+}
+
+// The lambdas of disparity_map are inlined into each of its compiled variants.
+#if defined(__GNUC__)
+#define ZVP_INLINE __attribute__((always_inline))
+#else
+#define ZVP_INLINE
+#endif
+
+// The map of stereo_disparity into disp (and score when not null), p validated. Compiled for
+// the vector units of the machine (the loops over the levels vectorise); the same integer
+// results on every variant.
+ZVP_SIMD_CLONES void disparity_map(const uint8_t* left, const uint8_t* right, unsigned width, unsigned height,
+                                   const StereoParams& p, uint8_t* disp, uint32_t* score) {
+  const long m = width, n_pix = m * static_cast<long>(height);
+  const int st = static_cast<int>(p.st()), s = static_cast<int>(p.s()), wt = static_cast<int>(p.wt);
+  const int dmin = static_cast<int>(p.dmin), dr = static_cast<int>(p.dr());
+  // The level loops run over dr_pad = dr rounded up to kLanes: the sums of the padding levels
+  // are computed and ignored.
+  constexpr int kLanes = 16;
+  const int dr_pad = (dr + kLanes - 1) / kLanes * kLanes;
+  // A vector is vec_len bytes: the WT^2 WCV elements (-16..16) plus kBias (common to both
+  // operands, it leaves every |a - b| of (5) unchanged), the 6 region counts (< 64), zeros up to
+  // a multiple of 16 (they add nothing).
+  constexpr int kBias = 16;
+  const int vec_len = (wt * wt + 6 + 15) / 16 * 16;
+  // Stream distances from a window's centre to its corners: aggregation and support window.
+  const long c_w = s * m + s, c_t = st * m + st;
+
+  // Both streams with pad zeros on each side (positions outside the frame read pixel 0): the
+  // loops need no range checks. The pad covers a support window, an aggregation window and dmax.
+  const long pad = std::max(c_w, c_t) + p.dmax + 1;
+  auto padded = [&](const uint8_t* img) {
+    std::vector<uint8_t> v(static_cast<size_t>(n_pix + 2 * pad), 0);
+    std::copy(img, img + n_pix, v.begin() + pad);
+    return v;
+  };
+  const std::vector<uint8_t> pad_l = padded(left), pad_r = padded(right);
+
+  // The all-zero vector of a position outside the frame, stored.
+  std::vector<uint8_t> zero_vec(vec_len, 0);
+  std::fill_n(zero_vec.begin(), wt * wt, uint8_t{kBias});
+
+  // Region element of each support-window position (6: the centre, in no region), in element
+  // order: element at = WT * (sT - dy) + (sT - dx) holds the pixel dy rows and dx columns away.
+  const int wt2 = wt * wt;
+  std::vector<uint8_t> region(static_cast<size_t>(wt2));
+  for (int dy = -st; dy <= st; ++dy)
+    for (int dx = -st; dx <= st; ++dx)
+      region[wt * (st - dy) + (st - dx)] = static_cast<uint8_t>((dy != 0 || dx != 0) ? region_of(dy, dx) : 6);
+
+  // Transformation (4a)/(4b) and the additional vector of stream position k of img, into e:
+  // the window's pixels gathered in element order, then each element and each region count
+  // over all of them (loops the compiler vectorises).
+  auto transform = [&](const std::vector<uint8_t>& img, long k, uint8_t* e) ZVP_INLINE {
+    std::copy(zero_vec.begin(), zero_vec.end(), e);
+    if (k < 0 || k >= n_pix) return;
+    const uint8_t* at_k = &img[pad + k];
+    const int centre = *at_k;
+    uint8_t px[15 * 15];
+    for (int dy = -st; dy <= st; ++dy)
+      for (int dx = -st; dx <= st; ++dx) px[wt * (st - dy) + (st - dx)] = at_k[dy * m + dx];
+    for (int at = 0; at < wt2; ++at) {
+      const int diff = px[at] - centre;
+      const int mag = static_cast<int>(weight_of(static_cast<unsigned>(diff < 0 ? -diff : diff)));
+      e[at] = static_cast<uint8_t>(kBias + (diff >= 0 ? mag : -mag));
+    }
+    for (int g = 0; g < 6; ++g) {
+      uint8_t n = 0;  // at most 56 (WT = 15)
+      for (int at = 0; at < wt2; ++at) n = static_cast<uint8_t>(n + (region[at] == g && px[at] >= centre));
+      e[wt2 + g] = n;
+    }
+  };
+  // Every vector is transformed once, in stream order: the reference one of the position whose
+  // costs are computed, the candidate ones into a ring that holds the dr candidates of it.
+  std::vector<uint8_t> vec_l(vec_len);
+  long ring_r = 1;
+  while (ring_r < dr) ring_r <<= 1;
+  std::vector<uint8_t> vec_r(static_cast<size_t>(ring_r) * vec_len);
+  auto vec_r_at = [&](long k) ZVP_INLINE { return &vec_r[static_cast<size_t>(k & (ring_r - 1)) * vec_len]; };
+  // First candidate position not in the ring yet (the first position with costs is -c_w).
+  long vr_next = -c_w - (dmin + dr - 1);
+
+  // Matching cost (5) of position q for every disparity, into `out` (below 2^16: at most
+  // 32 * 225 + 224 for WT = 15).
+  auto matching_costs = [&](long q, uint16_t* out) ZVP_INLINE {
+    for (; vr_next <= q - dmin; ++vr_next) transform(pad_r, vr_next, vec_r_at(vr_next));
+    transform(pad_l, q, vec_l.data());
+    const uint8_t* a = vec_l.data();
+    for (int dd = 0; dd < dr; ++dd) out[dd] = static_cast<uint16_t>(sum_abs_diff(a, vec_r_at(q - (dmin + dd)), vec_len));
+  };
+
+  // The costs of the positions an aggregation window can touch are computed once each, in
+  // stream order, into a ring that holds the 2*c_w + 1 positions of the window at j.
+  long ring = 1;
+  while (ring < 2 * c_w + 1) ring <<= 1;
+  std::vector<uint16_t> mc(static_cast<size_t>(ring) * dr_pad, 0);
+  auto mc_at = [&](long q) ZVP_INLINE -> uint16_t* { return &mc[static_cast<size_t>(q & (ring - 1)) * dr_pad]; };
+  long mc_next = -c_w;  // first position whose costs are not in the ring yet
+
+  // Weighted aggregation (the dissimilarity of Figure 3.12) and winner-take-all (Figure 3.13).
+  const unsigned int_bits = p.int_bits();
+  const unsigned frac = p.diss_frac_bits;
+  // stereo_ufixed_div of every level. When its dividend and divisor stay below 2^53 (int_bits +
+  // 2 * frac <= 53: every format but the widest), the quotient is taken in double precision
+  // (exact operands) and corrected to the exact floor, without branches, for all levels at once.
+  const unsigned fx_width = int_bits + frac;
+  const uint64_t fx_mask = fx_width >= 64 ? ~0ull : (1ull << fx_width) - 1;
+  const bool fast_div = int_bits + 2 * frac <= 53;
+  std::vector<uint64_t> diss(dr_pad);
+  auto ufixed_divs = [&](const uint32_t* n, const uint32_t* d) ZVP_INLINE {
+    if (!fast_div) {
+      for (int dd = 0; dd < dr; ++dd) diss[dd] = stereo_ufixed_div(n[dd], d[dd], int_bits, frac);
+      return;
+    }
+    for (int dd = 0; dd < dr_pad; ++dd) {
+      const uint64_t x = ((uint64_t{n[dd]} << frac) & fx_mask) << frac;
+      const uint64_t y = (uint64_t{d[dd]} << frac) & fx_mask;
+      const auto yd = static_cast<double>(static_cast<int64_t>(y ? y : 1));
+      auto q = static_cast<uint64_t>(static_cast<int64_t>(static_cast<double>(static_cast<int64_t>(x)) / yd));
+      q -= static_cast<uint64_t>(q * y > x);
+      q += static_cast<uint64_t>((q + 1) * y <= x);
+      diss[dd] = y ? q & fx_mask : fx_mask;
+    }
+  };
+  // Aggregation-window position i = (dy + s) * wn + (dx + s), at stream offset off[i].
+  const int wn = 2 * s + 1;
+  const size_t n_off = static_cast<size_t>(wn) * wn;
+  std::vector<long> off;
+  for (int dy = -s; dy <= s; ++dy)
+    for (int dx = -s; dx <= s; ++dx) off.push_back(dy * m + dx);
+  // The support weights of the window centred at padded index u of img, in position order,
+  // computed row by row.
+  auto window_weights = [&](const std::vector<uint8_t>& img, long u, uint16_t* out) ZVP_INLINE {
+    const int c = img[u];
+    for (int r = 0; r < wn; ++r) {
+      const uint8_t* row = &img[u + (r - s) * m - s];
+      for (int x = 0; x < wn; ++x) out[r * wn + x] = static_cast<uint16_t>(weight_of(static_cast<unsigned>(std::abs(row[x] - c))));
+    }
+  };
+  // w(Q, C) of the candidate window centred at u depends on u and the position only: computed
+  // once per centre and kept, for the dr pixels that use it, in a ring per position in falling
+  // u (slot -u), each slot twice (slot and slot + ring_w) so that the candidates of rising
+  // disparity are adjacent (dr_pad of them: ring_w >= dr_pad).
+  long ring_w = 16;
+  while (ring_w < dr_pad) ring_w *= 2;
+  std::vector<uint16_t> w_cand(n_off * 2 * ring_w, 0), w_new(n_off), w_ref(n_off);
+  // Both sums fit 32 bits: num <= 256 * W^2 * max_mc < 2^29 for W = WT = 15.
+  std::vector<uint32_t> num(dr_pad), den(dr_pad);
+  for (long j = 0, u_next = pad - (dmin + dr - 1); j < n_pix; ++j) {
+    for (; mc_next <= j + c_w; ++mc_next) matching_costs(mc_next, mc_at(mc_next));
+    for (; u_next <= pad + j - dmin; ++u_next) {  // the candidate centres not in the ring yet
+      window_weights(pad_r, u_next, w_new.data());
+      uint16_t* slot = &w_cand[-u_next & (ring_w - 1)];
+      for (size_t i = 0; i < n_off; ++i) slot[i * 2 * ring_w] = slot[i * 2 * ring_w + ring_w] = w_new[i];
+    }
+    // The reference window's weights do not depend on the disparity.
+    window_weights(pad_l, pad + j, w_ref.data());
+    // Sums over the window for kLanes disparities at a time (the costs of one position are
+    // adjacent; the candidate of disparity dmin + dd is centred at j - dmin - dd).
+    const long wc_slot = -(pad + j - dmin) & (ring_w - 1);
+    for (int b = 0; b < dr_pad; b += kLanes) {
+      U32s nb = {};
+      U16s db = {};  // at most 15 x 15 x 256
+      for (size_t i = 0; i < n_off; ++i) {
+        if (w_ref[i] == 0) continue;  // adds nothing
+        U16s wc, mc_q;
+        std::memcpy(&wc, &w_cand[i * 2 * ring_w + wc_slot + b], sizeof wc);
+        std::memcpy(&mc_q, mc_at(j + off[i]) + b, sizeof mc_q);
+        const U16s ww = static_cast<uint16_t>(w_ref[i]) * wc;  // <= 256
+        nb += __builtin_convertvector(ww, U32s) * __builtin_convertvector(mc_q, U32s);
+        db += ww;
+      }
+      std::memcpy(&num[b], &nb, sizeof nb);
+      const U32s db32 = __builtin_convertvector(db, U32s);
+      std::memcpy(&den[b], &db32, sizeof db32);
+    }
+    ufixed_divs(num.data(), den.data());
+    uint64_t best = diss[0];
+    int best_dd = 0;
+    for (int dd = 1; dd < dr; ++dd)
+      if (diss[dd] < best) {
+        best = diss[dd];
+        best_dd = dd;
+      }
+    disp[j] = static_cast<uint8_t>(dmin + best_dd);
+    if (score) score[j] = static_cast<uint32_t>(std::min<uint64_t>(best, stereo_stream::kScoreMax));
+  }
+}
+
+}  // namespace
+
+std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right, unsigned width,
+                                      unsigned height, const StereoParams& p,
+                                      std::vector<uint32_t>* score) {
+  p.validate();
+  const size_t n_pix = static_cast<size_t>(width) * height;
+  std::vector<uint8_t> disp(n_pix);
+  if (score) score->assign(n_pix, 0);
+  disparity_map(left, right, width, height, p, disp.data(), score ? score->data() : nullptr);
+  return disp;
+}
+
+#endif
 
 void stereo_uniqueness_check(std::vector<uint8_t>& disp, unsigned width, unsigned height,
                              uint8_t invalid) {

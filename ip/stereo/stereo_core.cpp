@@ -37,6 +37,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "platform/sim/simd_clones.h"
 #include "platform/sim/stats.h"
 
 namespace zvp {
@@ -62,13 +63,6 @@ inline unsigned sad(const uint8_t* a, const uint8_t* b, unsigned n) {
   return sum;
 }
 
-// Kernels marked so are also compiled for AVX2 and AVX-512 on x86-64 and chosen when the program
-// starts (the binary stays portable).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define ZVP_STEREO_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ZVP_STEREO_CLONES
-#endif
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("stereo: " + what); }
 
@@ -443,7 +437,7 @@ __attribute__((always_inline)) inline void census_body(const uint8_t* px, unsign
     vec[wt2 + g] = n;
   }
 }
-ZVP_STEREO_CLONES void census_vector(const uint8_t* px, unsigned wt2, const uint8_t* region_masks, uint8_t* vec) {
+ZVP_SIMD_CLONES void census_vector(const uint8_t* px, unsigned wt2, const uint8_t* region_masks, uint8_t* vec) {
   if (wt2 <= 32)
     census_body<32>(px, wt2, region_masks, vec);
   else
@@ -552,7 +546,7 @@ __attribute__((always_inline)) inline void window_diss_body(const uint8_t* const
   }
 }
 
-ZVP_STEREO_CLONES void window_diss(const uint8_t* const* cand, const uint8_t* const* mc, const uint8_t* wp,
+ZVP_SIMD_CLONES void window_diss(const uint8_t* const* cand, const uint8_t* const* mc, const uint8_t* wp,
                                    const uint8_t* centre, unsigned n_pos, unsigned dr, const uint64_t* masks,
                                    uint64_t* diss, bool* over) {
   if (dr == 32)

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "platform/sim/simd_clones.h"
 #include "platform/sim/stats.h"
 
 namespace zvp {
@@ -36,11 +37,7 @@ std::vector<uint8_t> median25_network() {
 }
 
 // The comparators in order on kLanes columns at once: wire a takes the minimum, b the maximum.
-// On x86-64 also compiled for AVX2 and AVX-512, chosen when the program starts.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-void median25_lanes(uint8_t (*x)[kLanes], const uint8_t* net, size_t comparators) {
+ZVP_SIMD_CLONES void median25_lanes(uint8_t (*x)[kLanes], const uint8_t* net, size_t comparators) {
   for (size_t q = 0; q < comparators; ++q) {
     uint8_t* a = x[net[2 * q]];
     uint8_t* b = x[net[2 * q + 1]];

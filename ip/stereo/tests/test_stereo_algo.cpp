@@ -154,3 +154,97 @@ TEST(StereoAlgo, RejectsBadParameters) {
   p.diss_int_bits = 41;
   EXPECT_THROW(p.validate(), std::invalid_argument);
 }
+
+namespace {
+
+// Equations (4)-(6) evaluated one pixel and one disparity at a time, straight from the
+// conventions of stereo_algo.h (stream positions, pixel 0 outside the frame, the zero vector of
+// a centre outside it): the definition the streamed, vectorised stereo_disparity must equal.
+struct DirectModel {
+  const std::vector<uint8_t>& l;
+  const std::vector<uint8_t>& r;
+  long m, n_pix;
+  zvp::StereoParams p;
+
+  static int px(const std::vector<uint8_t>& img, long k) {
+    return k >= 0 && k < static_cast<long>(img.size()) ? img[k] : 0;
+  }
+  // Census elements (sign x weight) and the six region counts of position k.
+  std::vector<int> vec(const std::vector<uint8_t>& img, long k) const {
+    const int st = static_cast<int>(p.st());
+    std::vector<int> e(p.wt * p.wt + 6, 0);
+    if (k < 0 || k >= n_pix) return e;
+    const int c = px(img, k);
+    int at = 0;
+    for (int dy = st; dy >= -st; --dy)
+      for (int dx = st; dx >= -st; --dx, ++at) {
+        const int q = px(img, k + dy * m + dx);
+        const int w = static_cast<int>(zvp::stereo_weight(static_cast<unsigned>(std::abs(q - c))));
+        e[at] = q >= c ? w : -w;
+        if ((dy == 0 && dx == 0) || q < c) continue;
+        const int g = dx == 0 ? 2 : dy == 0 ? 3 : dy < 0 ? (dx < 0 ? 0 : 1) : (dx < 0 ? 4 : 5);
+        ++e[p.wt * p.wt + g];
+      }
+    return e;
+  }
+  unsigned mc(long k, unsigned d) const {
+    const auto a = vec(l, k), b = vec(r, k - d);
+    unsigned s = 0;
+    for (size_t i = 0; i < a.size(); ++i) s += static_cast<unsigned>(std::abs(a[i] - b[i]));
+    return s;
+  }
+  uint64_t diss(long j, unsigned d) const {
+    const int s = static_cast<int>(p.s());
+    uint64_t num = 0, den = 0;
+    for (int dy = -s; dy <= s; ++dy)
+      for (int dx = -s; dx <= s; ++dx) {
+        const long o = dy * m + dx;
+        const unsigned wp = zvp::stereo_weight(static_cast<unsigned>(std::abs(px(l, j + o) - px(l, j))));
+        const unsigned wq = zvp::stereo_weight(static_cast<unsigned>(std::abs(px(r, j - d + o) - px(r, j - d))));
+        num += uint64_t{wp} * wq * mc(j + o, d);
+        den += wp * wq;
+      }
+    return zvp::stereo_ufixed_div(num, den, p.int_bits(), p.diss_frac_bits);
+  }
+};
+
+}  // namespace
+
+TEST(StereoAlgo, StreamedModelEqualsTheDirectFormulas) {
+  const unsigned width = 41, height = 9;
+  std::vector<uint8_t> left(width * height), right(width * height);
+  uint32_t x = 12345;
+  for (size_t i = 0; i < left.size(); ++i) {
+    x = x * 1103515245u + 12345u;
+    left[i] = static_cast<uint8_t>(96 + (i % width) * 2 + ((x >> 16) % 40));  // a ramp with noise
+  }
+  for (size_t i = 0; i < right.size(); ++i) right[i] = i % width >= 3 ? left[i - 3] : static_cast<uint8_t>(x >> 24);
+  struct Case {
+    unsigned wt, w, dmin, dmax, int_bits, frac_bits;
+  };
+  // dr not a multiple of 16, dmin > 0, WT != W, a wrapping numerator, the widest format (its
+  // quotient past 2^53), the largest windows.
+  const Case cases[] = {{5, 5, 0, 31, 0, 6}, {3, 7, 3, 20, 0, 6}, {7, 3, 0, 16, 0, 6},
+                        {5, 5, 0, 15, 12, 6}, {9, 5, 2, 18, 40, 11}, {15, 15, 0, 5, 0, 6}};
+  for (const Case& c : cases) {
+    zvp::StereoParams p;
+    p.wt = c.wt, p.w = c.w, p.dmin = c.dmin, p.dmax = c.dmax;
+    p.diss_int_bits = c.int_bits, p.diss_frac_bits = c.frac_bits;
+    std::vector<uint32_t> score;
+    const auto disp = zvp::stereo_disparity(left.data(), right.data(), width, height, p, &score);
+    const DirectModel ref{left, right, width, static_cast<long>(width) * height, p};
+    unsigned mismatches = 0;
+    for (long j = 0; j < ref.n_pix; ++j) {
+      uint64_t best = 0;
+      unsigned best_d = p.dmin;
+      for (unsigned d = p.dmin; d <= p.dmax; ++d) {
+        const uint64_t v = ref.diss(j, d);
+        if (d == p.dmin || v < best) best = v, best_d = d;
+      }
+      const auto want_score = static_cast<uint32_t>(std::min<uint64_t>(best, zvp::stereo_stream::kScoreMax));
+      if (disp[j] != best_d || score[j] != want_score) ++mismatches;
+    }
+    EXPECT_EQ(mismatches, 0u) << "WT " << c.wt << " W " << c.w << " d " << c.dmin << ".." << c.dmax << " int "
+                              << c.int_bits << " frac " << c.frac_bits;
+  }
+}
