@@ -271,23 +271,26 @@ std::vector<uint8_t> stereo_disparity(const uint8_t* left, const uint8_t* right,
 
 #else
 namespace {
-// stereo_weight as conditional assignments (no branches: the loops over it vectorise).
-inline unsigned weight_of(unsigned abs_diff) {
-  const unsigned q = (abs_diff & 0xFFu) >> 2;  // diff_n = deltac >> 2, 6 bits
-  unsigned w = 16;
-  w = q >= 1 ? 12u : w;
-  w = q >= 2 ? 8u : w;
-  w = q >= 4 ? 4u : w;
-  w = q >= 8 ? 2u : w;
-  w = q >= 12 ? 1u : w;
-  w = q >= 16 ? 0u : w;
-  return w;
-}
-
 // kLanes = 16 values as one vector (GCC's vector extension: the operations are those of the
 // elements, the compiler maps them to the vector unit of the target).
+using U8s = uint8_t __attribute__((vector_size(16)));
+using I16s = int16_t __attribute__((vector_size(32)));
 using U16s = uint16_t __attribute__((vector_size(32)));
 using U32s = uint32_t __attribute__((vector_size(64)));
+
+// w = stereo_weight(|d|) of each lane (d = pixel - centre), as conditional assignments (by
+// reference: no vector is passed in registers across the compiled variants).
+inline void weight_lanes(const I16s& d, I16s& w) {
+  const I16s q = (d < 0 ? -d : d) >> 2;  // diff_n = deltac >> 2
+  const I16s zero = {};
+  w = zero + 16;
+  w = q >= 1 ? zero + 12 : w;
+  w = q >= 2 ? zero + 8 : w;
+  w = q >= 4 ? zero + 4 : w;
+  w = q >= 8 ? zero + 2 : w;
+  w = q >= 12 ? zero + 1 : w;
+  w = q >= 16 ? zero : w;
+}
 
 // Sum of |a[i] - b[i]| over n bytes, n a multiple of 16 (SSE2's sum of absolute differences on
 // x86-64).
@@ -333,8 +336,9 @@ ZVP_SIMD_CLONES void disparity_map(const uint8_t* left, const uint8_t* right, un
   const long c_w = s * m + s, c_t = st * m + st;
 
   // Both streams with pad zeros on each side (positions outside the frame read pixel 0): the
-  // loops need no range checks. The pad covers a support window, an aggregation window and dmax.
-  const long pad = std::max(c_w, c_t) + p.dmax + 1;
+  // loops need no range checks.
+  // The pad covers a support window, an aggregation window, dmax and a 16-byte load.
+  const long pad = std::max(c_w, c_t) + p.dmax + 1 + 16;
   auto padded = [&](const uint8_t* img) {
     std::vector<uint8_t> v(static_cast<size_t>(n_pix + 2 * pad), 0);
     std::copy(img, img + n_pix, v.begin() + pad);
@@ -346,35 +350,43 @@ ZVP_SIMD_CLONES void disparity_map(const uint8_t* left, const uint8_t* right, un
   std::vector<uint8_t> zero_vec(vec_len, 0);
   std::fill_n(zero_vec.begin(), wt * wt, uint8_t{kBias});
 
-  // Region element of each support-window position (6: the centre, in no region), in element
-  // order: element at = WT * (sT - dy) + (sT - dx) holds the pixel dy rows and dx columns away.
-  const int wt2 = wt * wt;
-  std::vector<uint8_t> region(static_cast<size_t>(wt2));
-  for (int dy = -st; dy <= st; ++dy)
-    for (int dx = -st; dx <= st; ++dx)
-      region[wt * (st - dy) + (st - dx)] = static_cast<uint8_t>((dy != 0 || dx != 0) ? region_of(dy, dx) : 6);
-
   // Transformation (4a)/(4b) and the additional vector of stream position k of img, into e:
-  // the window's pixels gathered in element order, then each element and each region count
-  // over all of them (loops the compiler vectorises).
+  // the window's pixels gathered in element order (element WT * (sT - dy) + (sT - dx) is the
+  // pixel dy rows and dx columns away), the elements computed 16 at a time, the region counts
+  // row by row: a row's first sT elements lie right of the central column, its last sT left.
+  const int wt2 = wt * wt;
   auto transform = [&](const std::vector<uint8_t>& img, long k, uint8_t* e) ZVP_INLINE {
     std::copy(zero_vec.begin(), zero_vec.end(), e);
     if (k < 0 || k >= n_pix) return;
     const uint8_t* at_k = &img[pad + k];
     const int centre = *at_k;
-    uint8_t px[15 * 15];
+    uint8_t px[15 * 15 + 16];
     for (int dy = -st; dy <= st; ++dy)
       for (int dx = -st; dx <= st; ++dx) px[wt * (st - dy) + (st - dx)] = at_k[dy * m + dx];
-    for (int at = 0; at < wt2; ++at) {
-      const int diff = px[at] - centre;
-      const int mag = static_cast<int>(weight_of(static_cast<unsigned>(diff < 0 ? -diff : diff)));
-      e[at] = static_cast<uint8_t>(kBias + (diff >= 0 ? mag : -mag));
+    std::fill_n(px + wt2, 16, uint8_t{0});
+    // 16 elements at a time, up to wt2 rounded up to 16 (<= vec_len): the lanes past wt2 are
+    // rewritten below.
+    for (int at = 0; at < wt2; at += 16) {
+      U8s v;
+      std::memcpy(&v, px + at, sizeof v);
+      const I16s d = __builtin_convertvector(v, I16s) - static_cast<int16_t>(centre);
+      I16s w;
+      weight_lanes(d, w);
+      const U8s code = __builtin_convertvector((d >= 0 ? w : -w) + kBias, U8s);
+      std::memcpy(e + at, &code, sizeof code);
     }
-    for (int g = 0; g < 6; ++g) {
-      uint8_t n = 0;  // at most 56 (WT = 15)
-      for (int at = 0; at < wt2; ++at) n = static_cast<uint8_t>(n + (region[at] == g && px[at] >= centre));
-      e[wt2 + g] = n;
+    int count[6] = {};  // at most 56 each (WT = 15)
+    for (int r = 0; r < wt; ++r) {
+      const uint8_t* row = px + r * wt;
+      int right = 0, left = 0;
+      for (int x = 0; x < st; ++x) right += row[x] >= centre, left += row[st + 1 + x] >= centre;
+      const int dy = st - r;
+      count[region_of(dy, 1)] += right;
+      count[region_of(dy, -1)] += left;
+      if (dy != 0) count[region_of(dy, 0)] += row[st] >= centre;
     }
+    std::copy(count, count + 6, e + wt2);
+    std::fill(e + wt2 + 6, e + vec_len, uint8_t{0});
   };
   // Every vector is transformed once, in stream order: the reference one of the position whose
   // costs are computed, the candidate ones into a ring that holds the dr candidates of it.
@@ -418,14 +430,15 @@ ZVP_SIMD_CLONES void disparity_map(const uint8_t* left, const uint8_t* right, un
       for (int dd = 0; dd < dr; ++dd) diss[dd] = stereo_ufixed_div(n[dd], d[dd], int_bits, frac);
       return;
     }
+    uint64_t* out = diss.data();
     for (int dd = 0; dd < dr_pad; ++dd) {
-      const uint64_t x = ((uint64_t{n[dd]} << frac) & fx_mask) << frac;
-      const uint64_t y = (uint64_t{d[dd]} << frac) & fx_mask;
-      const auto yd = static_cast<double>(static_cast<int64_t>(y ? y : 1));
-      auto q = static_cast<uint64_t>(static_cast<int64_t>(static_cast<double>(static_cast<int64_t>(x)) / yd));
-      q -= static_cast<uint64_t>(q * y > x);
-      q += static_cast<uint64_t>((q + 1) * y <= x);
-      diss[dd] = y ? q & fx_mask : fx_mask;
+      const int64_t x = static_cast<int64_t>(((uint64_t{n[dd]} << frac) & fx_mask) << frac);
+      const int64_t y = static_cast<int64_t>((uint64_t{d[dd]} << frac) & fx_mask);
+      const int64_t y_zero = y == 0;  // the quotient is then all ones
+      int64_t q = static_cast<int64_t>(static_cast<double>(x) / static_cast<double>(y | y_zero));
+      q -= q * y > x;
+      q += (q + 1) * y <= x;
+      out[dd] = (static_cast<uint64_t>(q) | (0 - static_cast<uint64_t>(y_zero))) & fx_mask;
     }
   };
   // Aggregation-window position i = (dy + s) * wn + (dx + s), at stream offset off[i].
@@ -435,12 +448,17 @@ ZVP_SIMD_CLONES void disparity_map(const uint8_t* left, const uint8_t* right, un
   for (int dy = -s; dy <= s; ++dy)
     for (int dx = -s; dx <= s; ++dx) off.push_back(dy * m + dx);
   // The support weights of the window centred at padded index u of img, in position order,
-  // computed row by row.
+  // a row of 16 lanes at a time: out holds n_off + 16 values, the lanes past a row's wn are
+  // rewritten by the next row.
   auto window_weights = [&](const std::vector<uint8_t>& img, long u, uint16_t* out) ZVP_INLINE {
-    const int c = img[u];
+    const auto c = static_cast<int16_t>(img[u]);
     for (int r = 0; r < wn; ++r) {
-      const uint8_t* row = &img[u + (r - s) * m - s];
-      for (int x = 0; x < wn; ++x) out[r * wn + x] = static_cast<uint16_t>(weight_of(static_cast<unsigned>(std::abs(row[x] - c))));
+      U8s row;
+      std::memcpy(&row, &img[u + (r - s) * m - s], sizeof row);
+      const I16s d = __builtin_convertvector(row, I16s) - c;
+      I16s w;
+      weight_lanes(d, w);
+      std::memcpy(out + r * wn, &w, sizeof w);
     }
   };
   // w(Q, C) of the candidate window centred at u depends on u and the position only: computed
@@ -449,7 +467,7 @@ ZVP_SIMD_CLONES void disparity_map(const uint8_t* left, const uint8_t* right, un
   // disparity are adjacent (dr_pad of them: ring_w >= dr_pad).
   long ring_w = 16;
   while (ring_w < dr_pad) ring_w *= 2;
-  std::vector<uint16_t> w_cand(n_off * 2 * ring_w, 0), w_new(n_off), w_ref(n_off);
+  std::vector<uint16_t> w_cand(n_off * 2 * ring_w, 0), w_new(n_off + 16), w_ref(n_off + 16);
   // Both sums fit 32 bits: num <= 256 * W^2 * max_mc < 2^29 for W = WT = 15.
   std::vector<uint32_t> num(dr_pad), den(dr_pad);
   for (long j = 0, u_next = pad - (dmin + dr - 1); j < n_pix; ++j) {
