@@ -92,18 +92,20 @@ void StereoRectCore::tick(uint64_t) {
       unsigned v = 0;
       if (e.inside) {
         // Neighbour k at raw index offset + {0, 1, w, w + 1}: row and column of the first from
-        // one (floor) division, the others by stepping.
+        // one (floor) division, the others by stepping; their line-buffer slots (row modulo
+        // line_rows) likewise from the first one's.
         const int64_t w = w_;
         const int64_t r0 = e.offset >= 0 ? e.offset / w : -((w - 1 - e.offset) / w);
         const int64_t c0 = e.offset - r0 * w;
         const bool wrap = c0 + 1 == w;  // the right neighbour starts the next row
-        const int64_t row[4] = {r0, wrap ? r0 + 1 : r0, r0 + 1, wrap ? r0 + 2 : r0 + 1};
+        const auto rows = static_cast<int64_t>(cfg_.line_rows);
+        const int64_t s0 = ((r0 % rows) + rows) % rows;
+        const int64_t s1 = s0 + 1 == rows ? 0 : s0 + 1, s2 = s1 + 1 == rows ? 0 : s1 + 1;
+        const int64_t slot[4] = {s0, wrap ? s1 : s0, s1, wrap ? s2 : s1};
         const int64_t col[4] = {c0, wrap ? 0 : c0 + 1, c0, wrap ? 0 : c0 + 1};
         unsigned p[4];
         for (int k = 0; k < 4; ++k)
-          p[k] = (e.inside & (1u << k))
-                     ? line_[static_cast<size_t>(row[k] % cfg_.line_rows) * w_ + static_cast<size_t>(col[k])]
-                     : 0u;
+          p[k] = (e.inside & (1u << k)) ? line_[static_cast<size_t>(slot[k]) * w_ + static_cast<size_t>(col[k])] : 0u;
         const unsigned fc = e.frac_col, fr = e.frac_row;
         const unsigned top = p[0] * (256 - fc) + p[1] * fc;
         const unsigned bot = p[2] * (256 - fc) + p[3] * fc;
