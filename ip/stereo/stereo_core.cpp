@@ -115,57 +115,24 @@ void StereoWindowBuffer::configure(unsigned rows, unsigned cols, unsigned elem_b
   rows_ = rows;
   cols_ = cols;
   elem_ = elem_bytes;
-  line_.assign(static_cast<size_t>(max_row_period - cols) * (rows - 1) * elem_, 0);
-  regs_.assign(static_cast<size_t>(rows) * 2 * cols * elem_, 0);
-  word_.assign(static_cast<size_t>(rows - 1) * elem_, 0);
+  ring_.assign(2 * ((static_cast<size_t>(rows) - 1) * max_row_period + cols) * elem_, 0);
 }
 
 void StereoWindowBuffer::start(unsigned row_period, const uint8_t* fill) {
-  line_len_ = row_period - cols_;
-  for (size_t i = 0; i < line_.size(); i += elem_) std::memcpy(&line_[i], fill, elem_);
-  for (size_t i = 0; i < regs_.size(); i += elem_) std::memcpy(&regs_[i], fill, elem_);
+  period_ = row_period;
+  len_ = (static_cast<size_t>(rows_) - 1) * row_period + cols_;
+  for (size_t i = 0; i < 2 * len_; ++i) std::memcpy(&ring_[i * elem_], fill, elem_);
   head_ = 0;
-  // Figure 3.8 starts rd_ptr one word behind wr_ptr, which with m - WT words would put rows
-  // m - 1 pixels apart; here the read port reads the word the write port replaces in the same
-  // cycle (read-first BRAM), so every word spends exactly m - cols iterations in the buffer.
-  wr_ptr_ = 0;
-  rd_ptr_ = 0;
 }
-
-namespace {
-// A buffer element copy; one-byte elements (pixels) without a library call.
-inline void copy_elem(uint8_t* dst, const uint8_t* src, size_t n) {
-  if (n == 1)
-    *dst = *src;
-  else
-    std::memcpy(dst, src, n);
-}
-}  // namespace
 
 void StereoWindowBuffer::push(const uint8_t* elem) {
-  const size_t word_bytes = static_cast<size_t>(rows_ - 1) * elem_;
-  // The read port and the write port address the same word (read-first, see start()).
-  uint8_t* word = &line_[static_cast<size_t>(wr_ptr_) * word_bytes];
-  // win_shift: every register moves one column on; the new column 0 takes the input and the
-  // unpacked word. A moving head stands for the shift (each row keeps its columns twice), so
-  // the new column 0 of a row is where its last column was: that value is packed into the line
-  // buffer (rows 0..rows-2) as the oldest word element it replaces goes to the next row.
-  head_ = head_ == 0 ? cols_ - 1 : head_ - 1;
-  const uint8_t* in = elem;
-  uint8_t* next = word_.data();  // rows_ - 1 elements: the unpacked word, one per row below
-  for (unsigned r = 0; r < rows_; ++r) {
-    uint8_t* col0 = reg(r, head_);
-    if (r + 1 < rows_) {
-      uint8_t* w = word + r * elem_;
-      copy_elem(next + r * elem_, w, elem_);  // unpack (it feeds column 0 of row r + 1)
-      copy_elem(w, col0, elem_);              // pack the last column of row r
-    }
-    copy_elem(col0, in, elem_);
-    copy_elem(reg(r, head_ + cols_), in, elem_);
-    in = next + r * elem_;
+  head_ = head_ == 0 ? len_ - 1 : head_ - 1;
+  if (elem_ == 1) {
+    ring_[head_] = ring_[head_ + len_] = *elem;
+  } else {
+    std::memcpy(&ring_[head_ * elem_], elem, elem_);
+    std::memcpy(&ring_[(head_ + len_) * elem_], elem, elem_);
   }
-  wr_ptr_ = wr_ptr_ == 0 ? line_len_ - 1 : wr_ptr_ - 1;
-  rd_ptr_ = rd_ptr_ == 0 ? line_len_ - 1 : rd_ptr_ - 1;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -61,33 +61,33 @@ struct StereoCoreConfig {
 };
 
 // One buffer of Figure 3.8: `rows` x `cols` registers (element 0,0 is the newest) and a line
-// buffer of m - cols words, each packing rows-1 elements, used as a FIFO through wr_ptr/rd_ptr.
-// Elements are byte records of a fixed size (a pixel, or a census vector with its costs).
+// buffer of m - cols words, each packing rows-1 elements, used as a FIFO (read-first: a word
+// spends m - cols iterations in it). Elements are byte records of a fixed size (a pixel, or a
+// census vector with its costs). Register (r, c) therefore holds the element pushed r*m + c
+// iterations ago (or the reset value): the model keeps the buffer as that delay line, a ring of
+// the last (rows-1)*m + cols elements in which a push writes one element (twice, so that a
+// row's columns never wrap) instead of shifting every register and line word.
 class StereoWindowBuffer {
  public:
   void configure(unsigned rows, unsigned cols, unsigned elem_bytes, unsigned max_row_period);
   // Starts a frame with rows `row_period` (m) elements apart; every register and line word
   // takes the reset value `fill` (elem_bytes bytes).
   void start(unsigned row_period, const uint8_t* fill);
-  void push(const uint8_t* elem);  // one loop iteration: pack, shift, unpack
+  void push(const uint8_t* elem);  // one loop iteration
   // Register (r, c): row r (0 = newest row), column c (0 = newest). Columns of one row are
   // contiguous: at(r, c + k) == at(r, c) + k * elem_bytes.
   const uint8_t* at(unsigned r, unsigned c) const {
-    return &regs_[(static_cast<size_t>(r) * 2 * cols_ + head_ + c) * elem_];
+    return &ring_[(head_ + static_cast<size_t>(r) * period_ + c) * elem_];
   }
   unsigned rows() const { return rows_; }
   unsigned cols() const { return cols_; }
 
  private:
-  uint8_t* reg(unsigned r, unsigned pos) {
-    return &regs_[(static_cast<size_t>(r) * 2 * cols_ + pos) * elem_];
-  }
-  unsigned rows_ = 0, cols_ = 0, elem_ = 0, line_len_ = 0;
-  std::vector<uint8_t> line_;  // line buffer (BRAM)
-  std::vector<uint8_t> regs_;  // each row holds its columns twice so that at() never wraps
-  std::vector<uint8_t> word_;  // the word read from the line buffer
-  unsigned head_ = 0;
-  unsigned wr_ptr_ = 0, rd_ptr_ = 0;
+  unsigned rows_ = 0, cols_ = 0, elem_ = 0;
+  size_t period_ = 0;  // m of the frame
+  size_t len_ = 0;     // elements in the delay line: (rows - 1) * m + cols
+  size_t head_ = 0;    // ring slot of the newest element; each is also stored at slot + len_
+  std::vector<uint8_t> ring_;
 };
 
 class StereoCore final : public Tickable {
