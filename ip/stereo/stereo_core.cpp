@@ -29,7 +29,9 @@
 // against its dr candidates is computed once, when the vector enters the left MC buffer (its
 // candidates are then in row 0 of the right MC buffer), and carried with it through the buffer;
 // the hardware recomputes the same values from the same two buffered vectors in every one of
-// the W*W windows that use them.
+// the W*W windows that use them. Likewise the weights w(Q,C) of a candidate window are computed
+// once, when its centre reaches column dmin of the right buffers, and serve the following dr
+// pixels (level dd of a pixel is the window of column dmin dd iterations before).
 #include "ip/stereo/stereo_core.h"
 
 #include <algorithm>
@@ -234,6 +236,8 @@ StereoCore::StereoCore(const StereoCoreConfig& cfg, AxisFifo& s_axis_left, AxisF
   zero_r_.assign(vec_bytes_, 0);
   for (unsigned k = 0; k < wt_ * wt_; ++k) zero_l_[k] = zero_r_[k] = 16;  // census element 0
   w_ref_.assign(w_ * w_, 0);
+  while (wc_ring_ < dr_) wc_ring_ *= 2;
+  w_cand_.assign(static_cast<size_t>(w_) * w_ * 2 * wc_ring_, 0);
 
   using namespace stereo_regs;
   RegDef ctrl;
@@ -303,6 +307,7 @@ bool StereoCore::begin_frame(uint64_t cycle) {
   wb_l_.start(m, &zero);
   wb_r_.start(m, &zero);
   iter_ = 0;
+  wc_iter_ = 0;
   phase_ = 0;
   fetched_ = computed_ = false;
   running_ = true;
@@ -452,6 +457,21 @@ void StereoCore::fetch_stage(uint8_t left, uint8_t right) {
   mc_l_.push(rec_l_.data());
   wb_l_.push(img_l_.at(st_, st_));
   wb_r_.push(img_r_.at(st_, st_));
+  if (fast_ok_) {
+    // The candidate window at column dmin: at iteration i + dd it is the one of level dd (the
+    // right buffers shift one column per iteration). Latency > dr: every level's window was
+    // computed in this frame before the first output.
+    const int centre = *wb_r_.at(s_, s_ + dmin_);
+    uint8_t* slot = &w_cand_[(0 - wc_iter_) & (wc_ring_ - 1)];
+    for (unsigned r = 0; r < w_; ++r) {
+      const uint8_t* row = wb_r_.at(r, dmin_);
+      for (unsigned c = 0; c < w_; ++c) {
+        uint8_t* pos = slot + static_cast<size_t>(r * w_ + c) * 2 * wc_ring_;
+        pos[0] = pos[wc_ring_] = weight_code_[std::abs(row[c] - centre)];
+      }
+    }
+    ++wc_iter_;
+  }
   if (iter_ >= latency_) {
     // Compute Weights of the reference window, shared by the h partitions of this pixel.
     const int centre = *wb_l_.at(s_, s_);
@@ -469,10 +489,10 @@ namespace {
 // mc[i][dd]; the levels are the inner loop, so that the compiler vectorises it (DR: dr known
 // at compile time, the sums then stay in registers).
 template <unsigned DR>
-__attribute__((always_inline)) inline void window_diss_body(const uint8_t* const* cand, const uint8_t* const* mc_bytes,
-                                                            const uint8_t* wp, const uint8_t* centre, unsigned n_pos,
-                                                            unsigned dr_rt, const uint64_t* masks, uint64_t* diss,
-                                                            bool* over) {
+__attribute__((always_inline)) inline void window_diss_body(const uint8_t* const* wq_levels,
+                                                            const uint8_t* const* mc_bytes, const uint8_t* wp,
+                                                            unsigned n_pos, unsigned dr_rt, const uint64_t* masks,
+                                                            uint64_t* diss, bool* over) {
   const unsigned dr = DR ? DR : dr_rt;
   uint32_t num[256];
   uint16_t den[256];  // at most 15 x 15 x 256
@@ -480,19 +500,13 @@ __attribute__((always_inline)) inline void window_diss_body(const uint8_t* const
   std::fill_n(num, dr, uint32_t{0});
   std::fill_n(den, dr, uint16_t{0});
   for (unsigned i = 0; i < n_pos; ++i) {
-    const uint8_t* cd = cand[i];
+    const uint8_t* wqs = wq_levels[i];
     std::memcpy(mc, mc_bytes[i], 2 * dr);
     // 16-bit lanes where the values fit (weights <= 16, their product <= 256, MC < 2^16),
     // widened to 32 bits for the products with MC.
     const uint16_t w = wp[i];
     for (unsigned dd = 0; dd < dr; ++dd) {
-      const auto diff = static_cast<int16_t>(int16_t{cd[dd]} - int16_t{centre[dd]});
-      const auto a = static_cast<uint16_t>(diff < 0 ? -diff : diff);
-      // weight_code_ (Figure 3.9(a)) as thresholds on |diff|; checked at construction.
-      using U = uint16_t;
-      const auto wq = static_cast<U>(16 - 4 * U(a >= 4) - 4 * U(a >= 8) - 4 * U(a >= 16) -
-                                     2 * U(a >= 32) - U(a >= 48) - U(a >= 64));
-      const uint16_t ww = static_cast<uint16_t>(wq * w);  // w(Q,C) x w(P,R)
+      const uint16_t ww = static_cast<uint16_t>(wqs[dd] * w);  // w(Q,C) x w(P,R)
       num[dd] += uint32_t{ww} * mc[dd];                     // w(Q,C) x w(P,R) x MC
       den[dd] = static_cast<uint16_t>(den[dd] + ww);
     }
@@ -513,32 +527,33 @@ __attribute__((always_inline)) inline void window_diss_body(const uint8_t* const
   }
 }
 
-ZVP_SIMD_CLONES void window_diss(const uint8_t* const* cand, const uint8_t* const* mc, const uint8_t* wp,
-                                   const uint8_t* centre, unsigned n_pos, unsigned dr, const uint64_t* masks,
-                                   uint64_t* diss, bool* over) {
+ZVP_SIMD_CLONES void window_diss(const uint8_t* const* wq_levels, const uint8_t* const* mc, const uint8_t* wp,
+                                 unsigned n_pos, unsigned dr, const uint64_t* masks, uint64_t* diss, bool* over) {
   if (dr == 32)
-    window_diss_body<32>(cand, mc, wp, centre, n_pos, dr, masks, diss, over);
+    window_diss_body<32>(wq_levels, mc, wp, n_pos, dr, masks, diss, over);
   else
-    window_diss_body<0>(cand, mc, wp, centre, n_pos, dr, masks, diss, over);
+    window_diss_body<0>(wq_levels, mc, wp, n_pos, dr, masks, diss, over);
 }
 }  // namespace
 
 // The dissimilarity of every disparity level of the current pixel, computed together when the
 // first partition runs (the buffers do not change during an iteration, so each partition
-// selects from the same values the hardware computes in its own cycle). The candidate pixels,
-// their window centres and the memoised costs of one window position are contiguous across
-// levels (window_diss).
+// selects from the same values the hardware computes in its own cycle). The candidate weights
+// (w_cand_, from fetch_stage) and the memoised costs of one window position are contiguous
+// across levels (window_diss).
 void StereoCore::dissimilarities() {
   const uint64_t masks[3] = {(1ull << int_bits_) - 1, (1ull << (int_bits_ + frac_bits_)) - 1, 1ull << frac_bits_};
-  const uint8_t* cand[15 * 15];
+  const uint8_t* wq[15 * 15];
   const uint8_t* mc[15 * 15];
+  // Level dd: the candidate window of dd iterations ago, one slot after the current one.
+  const size_t base = (1 - wc_iter_) & (wc_ring_ - 1);
   unsigned i = 0;
   for (unsigned r = 0; r < w_; ++r)
     for (unsigned c = 0; c < w_; ++c, ++i) {
-      cand[i] = wb_r_.at(r, c + dmin_);  // cand[dd]: column dmin + dd + c
+      wq[i] = &w_cand_[static_cast<size_t>(i) * 2 * wc_ring_ + base];
       mc[i] = mc_l_.at(r, c) + costs_off_;
     }
-  window_diss(cand, mc, w_ref_.data(), wb_r_.at(s_, s_ + dmin_), w_ * w_, dr_, masks, diss_, over_);
+  window_diss(wq, mc, w_ref_.data(), w_ * w_, dr_, masks, diss_, over_);
 }
 
 void StereoCore::compute_partition(unsigned k) {

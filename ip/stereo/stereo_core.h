@@ -180,6 +180,13 @@ class StereoCore final : public Tickable {
   bool fetched_ = false, computed_ = false;
   std::vector<uint8_t> rec_l_, rec_r_, zero_l_, zero_r_;
   std::vector<uint8_t> w_ref_;  // ComputeWeights over the left window of the current pixel
+  // ComputeWeights of the candidate windows (fast path): the window at column dmin of the right
+  // buffers, computed once per iteration; the one of level dd is that of dd iterations before.
+  // Per window position, a ring of wc_ring_ slots in falling iteration order, each slot stored
+  // twice so that the dr levels of a pixel are adjacent.
+  std::vector<uint8_t> w_cand_;
+  unsigned wc_ring_ = 1;
+  uint64_t wc_iter_ = 0;  // iterations whose candidate weights are in the ring
   uint64_t min_d_ = 0;
   bool fast_ok_ = false;
   uint64_t diss_[256] = {};  // dissimilarity of each level of the current pixel
