@@ -29,7 +29,9 @@
 // against its dr candidates is computed once, when the vector enters the left MC buffer (its
 // candidates are then in row 0 of the right MC buffer), and carried with it through the buffer;
 // the hardware recomputes the same values from the same two buffered vectors in every one of
-// the W*W windows that use them.
+// the W*W windows that use them. Likewise the weights w(Q,C) of a candidate window are computed
+// once, when its centre reaches column dmin of the right buffers, and serve the following dr
+// pixels (level dd of a pixel is the window of column dmin dd iterations before).
 #include "ip/stereo/stereo_core.h"
 
 #include <algorithm>
@@ -37,6 +39,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "platform/sim/simd_clones.h"
 #include "platform/sim/stats.h"
 
 namespace zvp {
@@ -62,13 +65,6 @@ inline unsigned sad(const uint8_t* a, const uint8_t* b, unsigned n) {
   return sum;
 }
 
-// Kernels marked so are also compiled for AVX2 and AVX-512 on x86-64 and chosen when the program
-// starts (the binary stays portable).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define ZVP_STEREO_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ZVP_STEREO_CLONES
-#endif
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("stereo: " + what); }
 
@@ -121,57 +117,24 @@ void StereoWindowBuffer::configure(unsigned rows, unsigned cols, unsigned elem_b
   rows_ = rows;
   cols_ = cols;
   elem_ = elem_bytes;
-  line_.assign(static_cast<size_t>(max_row_period - cols) * (rows - 1) * elem_, 0);
-  regs_.assign(static_cast<size_t>(rows) * 2 * cols * elem_, 0);
-  word_.assign(static_cast<size_t>(rows - 1) * elem_, 0);
+  ring_.assign(2 * ((static_cast<size_t>(rows) - 1) * max_row_period + cols) * elem_, 0);
 }
 
 void StereoWindowBuffer::start(unsigned row_period, const uint8_t* fill) {
-  line_len_ = row_period - cols_;
-  for (size_t i = 0; i < line_.size(); i += elem_) std::memcpy(&line_[i], fill, elem_);
-  for (size_t i = 0; i < regs_.size(); i += elem_) std::memcpy(&regs_[i], fill, elem_);
+  period_ = row_period;
+  len_ = (static_cast<size_t>(rows_) - 1) * row_period + cols_;
+  for (size_t i = 0; i < 2 * len_; ++i) std::memcpy(&ring_[i * elem_], fill, elem_);
   head_ = 0;
-  // Figure 3.8 starts rd_ptr one word behind wr_ptr, which with m - WT words would put rows
-  // m - 1 pixels apart; here the read port reads the word the write port replaces in the same
-  // cycle (read-first BRAM), so every word spends exactly m - cols iterations in the buffer.
-  wr_ptr_ = 0;
-  rd_ptr_ = 0;
 }
-
-namespace {
-// A buffer element copy; one-byte elements (pixels) without a library call.
-inline void copy_elem(uint8_t* dst, const uint8_t* src, size_t n) {
-  if (n == 1)
-    *dst = *src;
-  else
-    std::memcpy(dst, src, n);
-}
-}  // namespace
 
 void StereoWindowBuffer::push(const uint8_t* elem) {
-  const size_t word_bytes = static_cast<size_t>(rows_ - 1) * elem_;
-  // The read port and the write port address the same word (read-first, see start()).
-  uint8_t* word = &line_[static_cast<size_t>(wr_ptr_) * word_bytes];
-  // win_shift: every register moves one column on; the new column 0 takes the input and the
-  // unpacked word. A moving head stands for the shift (each row keeps its columns twice), so
-  // the new column 0 of a row is where its last column was: that value is packed into the line
-  // buffer (rows 0..rows-2) as the oldest word element it replaces goes to the next row.
-  head_ = head_ == 0 ? cols_ - 1 : head_ - 1;
-  const uint8_t* in = elem;
-  uint8_t* next = word_.data();  // rows_ - 1 elements: the unpacked word, one per row below
-  for (unsigned r = 0; r < rows_; ++r) {
-    uint8_t* col0 = reg(r, head_);
-    if (r + 1 < rows_) {
-      uint8_t* w = word + r * elem_;
-      copy_elem(next + r * elem_, w, elem_);  // unpack (it feeds column 0 of row r + 1)
-      copy_elem(w, col0, elem_);              // pack the last column of row r
-    }
-    copy_elem(col0, in, elem_);
-    copy_elem(reg(r, head_ + cols_), in, elem_);
-    in = next + r * elem_;
+  head_ = head_ == 0 ? len_ - 1 : head_ - 1;
+  if (elem_ == 1) {
+    ring_[head_] = ring_[head_ + len_] = *elem;
+  } else {
+    std::memcpy(&ring_[head_ * elem_], elem, elem_);
+    std::memcpy(&ring_[(head_ + len_) * elem_], elem, elem_);
   }
-  wr_ptr_ = wr_ptr_ == 0 ? line_len_ - 1 : wr_ptr_ - 1;
-  rd_ptr_ = rd_ptr_ == 0 ? line_len_ - 1 : rd_ptr_ - 1;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -273,6 +236,8 @@ StereoCore::StereoCore(const StereoCoreConfig& cfg, AxisFifo& s_axis_left, AxisF
   zero_r_.assign(vec_bytes_, 0);
   for (unsigned k = 0; k < wt_ * wt_; ++k) zero_l_[k] = zero_r_[k] = 16;  // census element 0
   w_ref_.assign(w_ * w_, 0);
+  while (wc_ring_ < dr_) wc_ring_ *= 2;
+  w_cand_.assign(static_cast<size_t>(w_) * w_ * 2 * wc_ring_, 0);
 
   using namespace stereo_regs;
   RegDef ctrl;
@@ -342,6 +307,7 @@ bool StereoCore::begin_frame(uint64_t cycle) {
   wb_l_.start(m, &zero);
   wb_r_.start(m, &zero);
   iter_ = 0;
+  wc_iter_ = 0;
   phase_ = 0;
   fetched_ = computed_ = false;
   running_ = true;
@@ -443,7 +409,7 @@ __attribute__((always_inline)) inline void census_body(const uint8_t* px, unsign
     vec[wt2 + g] = n;
   }
 }
-ZVP_STEREO_CLONES void census_vector(const uint8_t* px, unsigned wt2, const uint8_t* region_masks, uint8_t* vec) {
+ZVP_SIMD_CLONES void census_vector(const uint8_t* px, unsigned wt2, const uint8_t* region_masks, uint8_t* vec) {
   if (wt2 <= 32)
     census_body<32>(px, wt2, region_masks, vec);
   else
@@ -491,6 +457,21 @@ void StereoCore::fetch_stage(uint8_t left, uint8_t right) {
   mc_l_.push(rec_l_.data());
   wb_l_.push(img_l_.at(st_, st_));
   wb_r_.push(img_r_.at(st_, st_));
+  if (fast_ok_) {
+    // The candidate window at column dmin: at iteration i + dd it is the one of level dd (the
+    // right buffers shift one column per iteration). Latency > dr: every level's window was
+    // computed in this frame before the first output.
+    const int centre = *wb_r_.at(s_, s_ + dmin_);
+    uint8_t* slot = &w_cand_[(0 - wc_iter_) & (wc_ring_ - 1)];
+    for (unsigned r = 0; r < w_; ++r) {
+      const uint8_t* row = wb_r_.at(r, dmin_);
+      for (unsigned c = 0; c < w_; ++c) {
+        uint8_t* pos = slot + static_cast<size_t>(r * w_ + c) * 2 * wc_ring_;
+        pos[0] = pos[wc_ring_] = weight_code_[std::abs(row[c] - centre)];
+      }
+    }
+    ++wc_iter_;
+  }
   if (iter_ >= latency_) {
     // Compute Weights of the reference window, shared by the h partitions of this pixel.
     const int centre = *wb_l_.at(s_, s_);
@@ -508,10 +489,10 @@ namespace {
 // mc[i][dd]; the levels are the inner loop, so that the compiler vectorises it (DR: dr known
 // at compile time, the sums then stay in registers).
 template <unsigned DR>
-__attribute__((always_inline)) inline void window_diss_body(const uint8_t* const* cand, const uint8_t* const* mc_bytes,
-                                                            const uint8_t* wp, const uint8_t* centre, unsigned n_pos,
-                                                            unsigned dr_rt, const uint64_t* masks, uint64_t* diss,
-                                                            bool* over) {
+__attribute__((always_inline)) inline void window_diss_body(const uint8_t* const* wq_levels,
+                                                            const uint8_t* const* mc_bytes, const uint8_t* wp,
+                                                            unsigned n_pos, unsigned dr_rt, const uint64_t* masks,
+                                                            uint64_t* diss, bool* over) {
   const unsigned dr = DR ? DR : dr_rt;
   uint32_t num[256];
   uint16_t den[256];  // at most 15 x 15 x 256
@@ -519,19 +500,13 @@ __attribute__((always_inline)) inline void window_diss_body(const uint8_t* const
   std::fill_n(num, dr, uint32_t{0});
   std::fill_n(den, dr, uint16_t{0});
   for (unsigned i = 0; i < n_pos; ++i) {
-    const uint8_t* cd = cand[i];
+    const uint8_t* wqs = wq_levels[i];
     std::memcpy(mc, mc_bytes[i], 2 * dr);
     // 16-bit lanes where the values fit (weights <= 16, their product <= 256, MC < 2^16),
     // widened to 32 bits for the products with MC.
     const uint16_t w = wp[i];
     for (unsigned dd = 0; dd < dr; ++dd) {
-      const auto diff = static_cast<int16_t>(int16_t{cd[dd]} - int16_t{centre[dd]});
-      const auto a = static_cast<uint16_t>(diff < 0 ? -diff : diff);
-      // weight_code_ (Figure 3.9(a)) as thresholds on |diff|; checked at construction.
-      using U = uint16_t;
-      const auto wq = static_cast<U>(16 - 4 * U(a >= 4) - 4 * U(a >= 8) - 4 * U(a >= 16) -
-                                     2 * U(a >= 32) - U(a >= 48) - U(a >= 64));
-      const uint16_t ww = static_cast<uint16_t>(wq * w);  // w(Q,C) x w(P,R)
+      const uint16_t ww = static_cast<uint16_t>(wqs[dd] * w);  // w(Q,C) x w(P,R)
       num[dd] += uint32_t{ww} * mc[dd];                     // w(Q,C) x w(P,R) x MC
       den[dd] = static_cast<uint16_t>(den[dd] + ww);
     }
@@ -552,32 +527,33 @@ __attribute__((always_inline)) inline void window_diss_body(const uint8_t* const
   }
 }
 
-ZVP_STEREO_CLONES void window_diss(const uint8_t* const* cand, const uint8_t* const* mc, const uint8_t* wp,
-                                   const uint8_t* centre, unsigned n_pos, unsigned dr, const uint64_t* masks,
-                                   uint64_t* diss, bool* over) {
+ZVP_SIMD_CLONES void window_diss(const uint8_t* const* wq_levels, const uint8_t* const* mc, const uint8_t* wp,
+                                 unsigned n_pos, unsigned dr, const uint64_t* masks, uint64_t* diss, bool* over) {
   if (dr == 32)
-    window_diss_body<32>(cand, mc, wp, centre, n_pos, dr, masks, diss, over);
+    window_diss_body<32>(wq_levels, mc, wp, n_pos, dr, masks, diss, over);
   else
-    window_diss_body<0>(cand, mc, wp, centre, n_pos, dr, masks, diss, over);
+    window_diss_body<0>(wq_levels, mc, wp, n_pos, dr, masks, diss, over);
 }
 }  // namespace
 
 // The dissimilarity of every disparity level of the current pixel, computed together when the
 // first partition runs (the buffers do not change during an iteration, so each partition
-// selects from the same values the hardware computes in its own cycle). The candidate pixels,
-// their window centres and the memoised costs of one window position are contiguous across
-// levels (window_diss).
+// selects from the same values the hardware computes in its own cycle). The candidate weights
+// (w_cand_, from fetch_stage) and the memoised costs of one window position are contiguous
+// across levels (window_diss).
 void StereoCore::dissimilarities() {
   const uint64_t masks[3] = {(1ull << int_bits_) - 1, (1ull << (int_bits_ + frac_bits_)) - 1, 1ull << frac_bits_};
-  const uint8_t* cand[15 * 15];
+  const uint8_t* wq[15 * 15];
   const uint8_t* mc[15 * 15];
+  // Level dd: the candidate window of dd iterations ago, one slot after the current one.
+  const size_t base = (1 - wc_iter_) & (wc_ring_ - 1);
   unsigned i = 0;
   for (unsigned r = 0; r < w_; ++r)
     for (unsigned c = 0; c < w_; ++c, ++i) {
-      cand[i] = wb_r_.at(r, c + dmin_);  // cand[dd]: column dmin + dd + c
+      wq[i] = &w_cand_[static_cast<size_t>(i) * 2 * wc_ring_ + base];
       mc[i] = mc_l_.at(r, c) + costs_off_;
     }
-  window_diss(cand, mc, w_ref_.data(), wb_r_.at(s_, s_ + dmin_), w_ * w_, dr_, masks, diss_, over_);
+  window_diss(wq, mc, w_ref_.data(), w_ * w_, dr_, masks, diss_, over_);
 }
 
 void StereoCore::compute_partition(unsigned k) {
