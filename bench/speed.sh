@@ -81,6 +81,10 @@ row "stereo PL8 HW, one 640x480 frame" stereo --config "$cfg/stereo_z7045_pl8_hw
 row "stereo PL2 SW, 3 frames" stereo --config "$cfg/stereo_z7045_pl2_sw.ini"
 row "iim system, 3 frames" iim --config "$cfg/iim_z7020_65.ini"
 row "ddr_bw 4 HP" ddr_bw --config "$cfg/ddr_bw_4hp.ini"
+# The 64 MiB row is short (start-up and the report are a tenth of its wall time): 512 MiB
+# measures the DDR path itself.
+row "ddr_bw 4 HP, 512 MiB" ddr_bw --config "$cfg/ddr_bw_4hp.ini" --set tg.hp0.total_kb=131072 \
+    --set tg.hp1.total_kb=131072 --set tg.hp2.total_kb=131072 --set tg.hp3.total_kb=131072
 # The instruction-set simulator: executed ARM instructions per wall second of the compiled
 # kernels on a 640x480 input, timing models on / issue model only / off (bench/iss_speed.cpp).
 iss=${1:-build}/bench/iss_speed

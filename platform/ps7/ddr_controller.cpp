@@ -220,7 +220,7 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
   auto it = q.end();
   while (it != q.begin() && (it - 1)->arrival > r.arrival) --it;  // keep arrival order
   q.insert(it, r);
-  wake_.notify(d);
+  wake_arbiter(now);
   return tlm::TLM_ACCEPTED;
 }
 
@@ -254,37 +254,41 @@ void DdrController::respond(tlm::tlm_generic_payload* p, unsigned src, sc_time d
   s_axi[src]->nb_transport_bw(*p, ph, delay);
 }
 
+// The arbiter decides when the data bus is free and the head of a port's queue is ready (it
+// has arrived and its port is free): it is woken at the first such time, not before.
+void DdrController::wake_arbiter(const sc_time& now) {
+  bool have = false;
+  sc_time next;
+  for (unsigned i = 0; i < kPorts; ++i) {
+    if (q_[i].empty()) continue;
+    const sc_time ready = std::max(q_[i].front().arrival, port_free_[i]);
+    if (!have || ready < next) next = ready, have = true;
+  }
+  if (!have) return;
+  next = std::max(next, ft_.ps(dram_free_ps_));
+  wake_.notify(next > now ? next - now : SC_ZERO_TIME);
+}
+
 void DdrController::arbitrate() {
   sc_time now = sc_core::sc_time_stamp();
   const sc_time dram_free = ft_.ps(dram_free_ps_);
-  if (dram_free > now) {
-    wake_.notify(dram_free - now);
-    return;
-  }
   int pick = -1;
-  sc_time next = sc_core::SC_ZERO_TIME;
-  bool have_next = false;
-  for (unsigned k = 0; k < kPorts; ++k) {
-    unsigned i = (rr_ + k) % kPorts;
-    if (q_[i].empty()) continue;
-    sc_time ready = std::max(q_[i].front().arrival, port_free_[i]);
-    if (ready <= now) {
-      if (pick < 0 || (p_.priority_arbitration && p_.priority[i] > p_.priority[pick])) pick = int(i);
-    } else if (!have_next || ready < next) {
-      next = ready;
-      have_next = true;
+  if (dram_free <= now)
+    for (unsigned k = 0; k < kPorts; ++k) {
+      unsigned i = (rr_ + k) % kPorts;
+      if (q_[i].empty()) continue;
+      sc_time ready = std::max(q_[i].front().arrival, port_free_[i]);
+      if (ready <= now && (pick < 0 || (p_.priority_arbitration && p_.priority[i] > p_.priority[pick])))
+        pick = int(i);
     }
+  if (pick >= 0) {
+    Req r = q_[pick].front();
+    q_[pick].pop_front();
+    rr_ = (static_cast<unsigned>(pick) + 1) % kPorts;
+    sc_time delay = serve(r);
+    respond(r.p, r.src, delay);
   }
-  if (pick < 0) {
-    if (have_next) wake_.notify(next - now);
-    return;
-  }
-  Req r = q_[pick].front();
-  q_[pick].pop_front();
-  rr_ = (static_cast<unsigned>(pick) + 1) % kPorts;
-  sc_time delay = serve(r);
-  respond(r.p, r.src, delay);
-  if (!queues_empty()) wake_.notify(ft_.ps(dram_free_ps_) - now);
+  wake_arbiter(now);
 }
 
 sc_time DdrController::serve(const Req& r) {

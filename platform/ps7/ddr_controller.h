@@ -115,6 +115,7 @@ class DdrController final : public sc_core::sc_module,
                            sc_core::sc_time& d);
   void b_transport(int src, tlm::tlm_generic_payload& p, sc_core::sc_time& d);
   void arbitrate();
+  void wake_arbiter(const sc_core::sc_time& now);  // at the next time a burst can be served
   // Serves r now; returns the delay from now to its response at this controller's port.
   sc_core::sc_time serve(const Req& r);
   void respond(tlm::tlm_generic_payload* p, unsigned src, sc_core::sc_time delay);

@@ -419,16 +419,40 @@ void Ps7Cpu::mmio(uint64_t addr, void* data, unsigned len, bool write) {
 
 tlm::tlm_sync_enum Ps7Cpu::ddr_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_time& d) {
   if (ph == tlm::BEGIN_RESP) {
+    const sc_time now = sc_core::sc_time_stamp();
     for (size_t i = 0; i < line_pool_.size(); ++i)
-      if (line_pool_[i].get() == &p) ddr_done_.emplace_back(sc_core::sc_time_stamp() + d, int(i));
+      if (line_pool_[i].get() == &p) {
+        ddr_done_.emplace_back(now + d, int(i));
+        // The stream's thread wakes only when this completion moves its next step earlier.
+        sc_time at;
+        if (stream_.active && stream_wake(at)) stream_ev_.notify(at > now ? at - now : SC_ZERO_TIME);
+        return tlm::TLM_COMPLETED;
+      }
     for (PostedLine& l : l2_lines_)
       if (l.p.get() == &p) {
-        l.done = sc_core::sc_time_stamp() + d;
+        l.done = now + d;
         l.done_known = true;
       }
     ddr_ev_.notify(SC_ZERO_TIME);
   }
   return tlm::TLM_COMPLETED;
+}
+
+// The lines go out one per CPU cycle while fewer than mem_outstanding are in flight. The thread
+// wakes only when it can issue (the next cycle with a free line, a free line being one whose
+// completion time has passed) and at the end (the next cycle after the last issue, and the
+// last completion): the times at which the per-cycle loop would issue and return.
+bool Ps7Cpu::stream_wake(sc_time& at) const {
+  const Stream& s = stream_;
+  at = s.next_issue;
+  if (s.left > 0 && s.in_flight < line_pool_.size()) return true;  // room: the next cycle
+  if (s.in_flight == 0) return true;
+  if (s.left == 0 && ddr_done_.size() < s.in_flight) return false;  // the end: all must be known
+  if (ddr_done_.empty()) return false;
+  sc_time d = ddr_done_.front().first;
+  for (const auto& x : ddr_done_) d = s.left > 0 ? std::min(d, x.first) : std::max(d, x.first);
+  at = std::max(at, d);
+  return true;
 }
 
 void Ps7Cpu::dram_traffic(uint64_t rd, uint64_t wr) {
@@ -440,24 +464,29 @@ void Ps7Cpu::dram_traffic(uint64_t rd, uint64_t wr) {
   if (line_pool_.empty())
     for (unsigned i = 0; i < p_.mem_outstanding; ++i) line_pool_.emplace_back(line_payload(false, kStreamBase));
   std::vector<bool> busy(line_pool_.size(), false);
-  unsigned in_flight = 0;
-  while (nrd + nwr > 0 || in_flight > 0) {
+  Stream& s = stream_;
+  s.active = true;
+  s.left = nrd + nwr;
+  s.in_flight = 0;
+  s.next_issue = sc_core::sc_time_stamp();
+  while (true) {
     const sc_time now = sc_core::sc_time_stamp();
     for (auto it = ddr_done_.begin(); it != ddr_done_.end();) {
       if (it->first <= now) {
         busy[it->second] = false;
-        --in_flight;
+        --s.in_flight;
         it = ddr_done_.erase(it);
       } else {
         ++it;
       }
     }
-    if (nrd + nwr == 0 && in_flight == 0) break;
-    if (nrd + nwr > 0 && in_flight < line_pool_.size()) {
+    if (s.left == 0 && s.in_flight == 0 && now >= s.next_issue) break;
+    if (s.left > 0 && s.in_flight < line_pool_.size() && now >= s.next_issue) {
       int idx = 0;
       while (busy[idx]) ++idx;
       busy[idx] = true;
-      ++in_flight;
+      ++s.in_flight;
+      --s.left;
       // Interleave reads and writes in proportion, as a streaming kernel would.
       const bool write = nwr > 0 && (nrd == 0 || nwr * 2 > nrd);
       (write ? nwr : nrd)--;
@@ -468,17 +497,14 @@ void Ps7Cpu::dram_traffic(uint64_t rd, uint64_t wr) {
       p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
       tlm::tlm_phase ph = tlm::BEGIN_REQ;
       sc_time d = SC_ZERO_TIME;
+      s.next_issue = now + period_;  // the L2 takes one request per CPU cycle at most
       if (m_ddr->nb_transport_fw(p, ph, d) == tlm::TLM_COMPLETED) ddr_done_.emplace_back(now + d, idx);
-      sc_core::wait(period_);  // the L2 takes one request per CPU cycle at most
-      continue;
     }
-    sc_time next = sc_core::SC_ZERO_TIME;
-    bool have = false;
-    for (auto& x : ddr_done_)
-      if (!have || x.first < next) next = x.first, have = true;
-    if (have) sc_core::wait(next - now, ddr_ev_);
-    else sc_core::wait(ddr_ev_);
+    sc_time at;
+    if (stream_wake(at)) stream_ev_.notify(at > now ? at - now : SC_ZERO_TIME);
+    sc_core::wait(stream_ev_);
   }
+  s.active = false;
 }
 
 tlm::tlm_generic_payload* Ps7Cpu::line_payload(bool write, uint64_t addr) {

@@ -206,6 +206,19 @@ class Ps7Cpu final : public sc_core::sc_module {
   sc_core::sc_event irq_ev_, ddr_ev_;
   std::vector<std::pair<sc_core::sc_time, int>> ddr_done_;
   std::vector<std::unique_ptr<tlm::tlm_generic_payload>> line_pool_;
+  // The cost-model line stream in progress (dram_traffic): lines still to issue, lines in
+  // flight, the earliest time of the next issue (one per CPU cycle). Its thread sleeps on
+  // stream_ev_, notified for the time it next has something to do.
+  struct Stream {
+    bool active = false;
+    uint64_t left = 0;
+    unsigned in_flight = 0;
+    sc_core::sc_time next_issue;
+  } stream_;
+  sc_core::sc_event stream_ev_;
+  // When the stream next issues a line or finishes, as far as the responses so far tell
+  // (false: a response must come first).
+  bool stream_wake(sc_core::sc_time& at) const;
   std::vector<uint8_t> line_buf_;
   // Lines of the ISS's cache model (Hal::l2_fill, l2_post): the fill and the posted buffers,
   // each with the time its transfer is done (known once the response came).

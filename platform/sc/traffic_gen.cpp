@@ -100,6 +100,9 @@ void TrafficGen::run() {
   std::uniform_real_distribution<double> u01(0, 1);
   std::uniform_int_distribution<uint64_t> ub(0, region_bursts - 1);
   const bool random = p_.pattern == "random";
+  // The draw of the read/write choice decides nothing when every burst is a read (or a write);
+  // a sequential pattern makes no other draw, so it is left out then.
+  const bool mixed = random || (p_.read_fraction > 0 && p_.read_fraction < 1);
   auto cmp = [](const auto& a, const auto& b) { return a.first > b.first; };
   sc_time next_issue = sc_core::sc_time_stamp();
   const sc_time per_burst_rate =
@@ -123,7 +126,7 @@ void TrafficGen::run() {
         }
       uint64_t off = random ? ub(rng_) * burst : seq_addr_;
       seq_addr_ = (seq_addr_ + burst) % (region_bursts * burst);
-      bool write = u01(rng_) >= p_.read_fraction;
+      bool write = mixed ? u01(rng_) >= p_.read_fraction : p_.read_fraction == 0;
       s->p.set_address(p_.base + off);
       s->p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
       s->p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
