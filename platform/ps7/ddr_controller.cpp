@@ -212,7 +212,7 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
   Req r{&p, now + d, pt, static_cast<unsigned>(src)};
   const sc_time dram_free = ft_.ps(dram_free_ps_);
   if (d == SC_ZERO_TIME && queues_empty() && dram_free <= now && port_free_[pt] <= now) {
-    d = serve(r);  // bus idle: decided at once, early completion on the return path
+    d = serve(r, now);  // bus idle: decided at once, early completion on the return path
     ph = tlm::BEGIN_RESP;
     return tlm::TLM_COMPLETED;
   }
@@ -285,15 +285,62 @@ void DdrController::arbitrate() {
     Req r = q_[pick].front();
     q_[pick].pop_front();
     rr_ = (static_cast<unsigned>(pick) + 1) % kPorts;
-    sc_time delay = serve(r);
+    sc_time delay = serve(r, now);
     respond(r.p, r.src, delay);
   }
   wake_arbiter(now);
 }
 
-sc_time DdrController::serve(const Req& r) {
+// ---- One source ahead of the kernel (the CPU's cost-model line stream) ---------------------
+
+bool DdrController::ahead_begin(unsigned src) {
+  if (p_.device || tracing_ || Timeline::active() || !blocking_.empty()) return false;
+  const unsigned pt = port_of(src);
+  for (unsigned i = 0; i < kPorts; ++i)
+    for (const Req& r : q_[i])
+      if (i != pt || r.src != src) return false;
+  wake_.cancel();  // ahead_end() sets it again
+  return true;
+}
+
+void DdrController::ahead_end() { wake_arbiter(sc_core::sc_time_stamp()); }
+
+sc_time DdrController::ahead_next_serve() const {
+  for (unsigned i = 0; i < kPorts; ++i)
+    if (!q_[i].empty())
+      return std::max({q_[i].front().arrival, port_free_[i], ft_.ps(dram_free_ps_)});
+  return sc_core::sc_max_time();
+}
+
+void DdrController::ahead_serve() {
+  // What arbitrate() does at ahead_next_serve(): the only queue is that of the one source.
+  const sc_time at = ahead_next_serve();
+  for (unsigned i = 0; i < kPorts; ++i) {
+    if (q_[i].empty()) continue;
+    Req r = q_[i].front();
+    q_[i].pop_front();
+    rr_ = (i + 1) % kPorts;
+    const sc_time delay = serve(r, at);
+    respond(r.p, r.src, at - sc_core::sc_time_stamp() + delay);
+    return;
+  }
+}
+
+bool DdrController::ahead_request(unsigned src, tlm::tlm_generic_payload& p, const sc_time& at,
+                                  sc_time& d) {
+  // What nb_fw() does with a request sent at `at` with no delay.
+  const unsigned pt = port_of(src);
+  Req r{&p, at, pt, src};
+  if (queues_empty() && ft_.ps(dram_free_ps_) <= at && port_free_[pt] <= at) {
+    d = at - sc_core::sc_time_stamp() + serve(r, at);
+    return true;
+  }
+  q_[pt].push_back(r);  // it arrives after every queued request
+  return false;
+}
+
+sc_time DdrController::serve(const Req& r, const sc_time& now) {
   tlm::tlm_generic_payload& p = *r.p;
-  sc_time now = sc_core::sc_time_stamp();
   const double now_s = ft_.seconds(now);
   TimeSeries::poll(now_s);
   const double now_ps = now_s * 1e12;

@@ -88,6 +88,25 @@ class DdrController final : public sc_core::sc_module,
   // The device model's scheduler (nullptr with ddr.model = efficiency).
   const DdrScheduler* scheduler() const { return sched_.get(); }
 
+  // One source ahead of the kernel: while the caller knows that nothing else reaches the
+  // controller, the requests of source `src` are taken and served at the times nb_fw() and the
+  // arbiter would take and serve them, without a process running (the responses still go back
+  // through the socket, their delay counted from the kernel's time). ahead_begin() says whether
+  // that is possible now (efficiency model, no waveform or timeline, nothing queued of another
+  // source, no blocking caller) and then takes the arbiter's wake-up off the kernel's pending
+  // activity; ahead_end() gives it back at the time the arbiter next has work.
+  bool ahead_begin(unsigned src);
+  void ahead_end();
+  // When the arbiter next serves a queued request (sc_max_time() if none is queued).
+  sc_core::sc_time ahead_next_serve() const;
+  // Serves that request at that time.
+  void ahead_serve();
+  // A request of `src` sent at `at` (not before the last one, and with every queued request
+  // served before `at` served): true with `d` (from the kernel's time) if it was served at
+  // once, as nb_fw() returns TLM_COMPLETED; else it is queued.
+  bool ahead_request(unsigned src, tlm::tlm_generic_payload& p, const sc_core::sc_time& at,
+                     sc_core::sc_time& d);
+
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
   void trace(sc_core::sc_trace_file* tf);
 
@@ -116,8 +135,8 @@ class DdrController final : public sc_core::sc_module,
   void b_transport(int src, tlm::tlm_generic_payload& p, sc_core::sc_time& d);
   void arbitrate();
   void wake_arbiter(const sc_core::sc_time& now);  // at the next time a burst can be served
-  // Serves r now; returns the delay from now to its response at this controller's port.
-  sc_core::sc_time serve(const Req& r);
+  // Serves r at `now`; returns the delay from then to its response at this controller's port.
+  sc_core::sc_time serve(const Req& r, const sc_core::sc_time& now);
   void respond(tlm::tlm_generic_payload* p, unsigned src, sc_core::sc_time delay);
   bool queues_empty() const;
 

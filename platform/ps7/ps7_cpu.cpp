@@ -1,6 +1,8 @@
 #include "ps7_cpu.h"
 
 #include "platform/sim/timeline.h"
+#include "platform/ps7/ddr_controller.h"
+#include "platform/sc/scenario.h"
 
 #include <algorithm>
 #include <cmath>
@@ -78,6 +80,9 @@ void CpuParams::read(Config& c, const std::string& s) {
                                                     "L2 line fills in flight"));
   irq_latency_cycles = c.get_double(s + ".irq_latency_cycles", irq_latency_cycles, 0, 100000,
                                     "interrupt entry latency in CPU cycles");
+  stream_ahead = c.get_bool(s + ".stream_ahead", stream_ahead,
+                            "the cost-model DRAM line stream is simulated ahead of the kernel while no "
+                            "other process can act (same timing; off: line by line)");
 }
 
 Hal& Hal::current() {
@@ -455,51 +460,103 @@ bool Ps7Cpu::stream_wake(sc_time& at) const {
   return true;
 }
 
+bool Ps7Cpu::stream_step(StreamLines& l, const sc_time& at, bool ahead) {
+  Stream& s = stream_;
+  for (auto it = ddr_done_.begin(); it != ddr_done_.end();) {
+    if (it->first <= at) {
+      l.busy[it->second] = false;
+      --s.in_flight;
+      it = ddr_done_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (s.left == 0 && s.in_flight == 0 && at >= s.next_issue) return true;
+  if (s.left == 0 || s.in_flight >= line_pool_.size() || at < s.next_issue) return false;
+  int idx = 0;
+  while (l.busy[idx]) ++idx;
+  l.busy[idx] = true;
+  ++s.in_flight;
+  --s.left;
+  // Interleave reads and writes in proportion, as a streaming kernel would.
+  const bool write = l.wr > 0 && (l.rd == 0 || l.wr * 2 > l.rd);
+  (write ? l.wr : l.rd)--;
+  tlm::tlm_generic_payload& p = *line_pool_[idx];
+  const unsigned line = p_.cache_line;
+  p.set_address(stream_addr_);
+  stream_addr_ = kStreamBase + ((stream_addr_ - kStreamBase + line) % kStreamSpan);
+  p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
+  p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
+  s.next_issue = at + period_;  // the L2 takes one request per CPU cycle at most
+  const sc_time now = sc_core::sc_time_stamp();
+  sc_time d = SC_ZERO_TIME;
+  if (ahead) {
+    ++lines_ahead;
+    if (ddr_->ahead_request(DdrController::kCpu, p, at, d)) ddr_done_.emplace_back(now + d, idx);
+  } else {
+    tlm::tlm_phase ph = tlm::BEGIN_REQ;
+    if (m_ddr->nb_transport_fw(p, ph, d) == tlm::TLM_COMPLETED) ddr_done_.emplace_back(now + d, idx);
+  }
+  return false;
+}
+
+// Ahead of the kernel: no other process acts before the kernel's next pending activity, so up
+// to then the controller sees only this stream, and the stream's steps and the controller's
+// decisions can be taken in time order here, at the times their processes would take them
+// (the controller's first: its arbiter is a method and runs before this thread at one
+// instant). What falls at or after that activity is left to the processes: the requests still
+// queued, the arbiter's and this thread's next wake-ups.
+bool Ps7Cpu::stream_ahead(StreamLines& l) {
+  for (const PostedLine& x : l2_lines_)
+    if (x.busy) return false;
+  if (!ddr_->ahead_begin(DdrController::kCpu)) return false;
+  stream_ev_.cancel();
+  const sc_time now = sc_core::sc_time_stamp();
+  sc_time until = now;
+  if (!sc_core::sc_pending_activity_at_current_time())
+    until = std::min(now + sc_core::sc_time_to_pending_activity(sc_core::sc_get_curr_simcontext()), run_limit());
+  bool done = false;
+  sc_time at;
+  while (true) {
+    const bool known = stream_wake(at);
+    const sc_time serve = ddr_->ahead_next_serve();
+    if (serve < until && (!known || serve <= at)) {
+      ddr_->ahead_serve();
+      continue;
+    }
+    if (!known || at >= until) break;
+    if (stream_step(l, at, true)) {
+      done = true;
+      break;
+    }
+  }
+  ddr_->ahead_end();
+  stream_ev_.cancel();  // the responses above announced times already taken
+  if (done) sc_core::wait(at - now);
+  return done;
+}
+
 void Ps7Cpu::dram_traffic(uint64_t rd, uint64_t wr) {
   if (!rd && !wr) return;
   st.dram_read_bytes += rd;
   st.dram_write_bytes += wr;
   const unsigned line = p_.cache_line;
-  uint64_t nrd = (rd + line - 1) / line, nwr = (wr + line - 1) / line;
+  StreamLines l;
+  l.rd = (rd + line - 1) / line;
+  l.wr = (wr + line - 1) / line;
   if (line_pool_.empty())
     for (unsigned i = 0; i < p_.mem_outstanding; ++i) line_pool_.emplace_back(line_payload(false, kStreamBase));
-  std::vector<bool> busy(line_pool_.size(), false);
+  l.busy.assign(line_pool_.size(), false);
   Stream& s = stream_;
   s.active = true;
-  s.left = nrd + nwr;
+  s.left = l.rd + l.wr;
   s.in_flight = 0;
   s.next_issue = sc_core::sc_time_stamp();
+  const bool ahead = p_.stream_ahead && ddr_;
   while (true) {
     const sc_time now = sc_core::sc_time_stamp();
-    for (auto it = ddr_done_.begin(); it != ddr_done_.end();) {
-      if (it->first <= now) {
-        busy[it->second] = false;
-        --s.in_flight;
-        it = ddr_done_.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    if (s.left == 0 && s.in_flight == 0 && now >= s.next_issue) break;
-    if (s.left > 0 && s.in_flight < line_pool_.size() && now >= s.next_issue) {
-      int idx = 0;
-      while (busy[idx]) ++idx;
-      busy[idx] = true;
-      ++s.in_flight;
-      --s.left;
-      // Interleave reads and writes in proportion, as a streaming kernel would.
-      const bool write = nwr > 0 && (nrd == 0 || nwr * 2 > nrd);
-      (write ? nwr : nrd)--;
-      tlm::tlm_generic_payload& p = *line_pool_[idx];
-      p.set_address(stream_addr_);
-      stream_addr_ = kStreamBase + ((stream_addr_ - kStreamBase + line) % kStreamSpan);
-      p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
-      p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
-      tlm::tlm_phase ph = tlm::BEGIN_REQ;
-      sc_time d = SC_ZERO_TIME;
-      s.next_issue = now + period_;  // the L2 takes one request per CPU cycle at most
-      if (m_ddr->nb_transport_fw(p, ph, d) == tlm::TLM_COMPLETED) ddr_done_.emplace_back(now + d, idx);
-    }
+    if (stream_step(l, now, false)) break;
+    if (ahead && stream_ahead(l)) break;
     sc_time at;
     if (stream_wake(at)) stream_ev_.notify(at > now ? at - now : SC_ZERO_TIME);
     sc_core::wait(stream_ev_);

@@ -25,6 +25,7 @@
 namespace zvp {
 
 class Config;
+class DdrController;
 class StatsRegistry;
 
 struct CpuParams {
@@ -34,6 +35,7 @@ struct CpuParams {
   double cache_op_cycles_per_line = 6;  // DCCMVAC / DCIMVAC loop per line
   unsigned mem_outstanding = 4;         // L2 line fills in flight
   double irq_latency_cycles = 300;      // GIC to handler entry, ISR prologue
+  bool stream_ahead = true;             // the cost-model line stream runs ahead (dram_traffic)
   void read(Config& cfg, const std::string& section);
 };
 
@@ -147,6 +149,9 @@ class Ps7Cpu final : public sc_core::sc_module {
   // What the firmware waits for now: an interrupt line, WFI, or the register it polls.
   std::string waiting_for() const;
   Hal& hal() { return hal_; }
+  // The DDR controller behind m_ddr: with it, the cost-model line stream runs ahead of the
+  // kernel while nothing else can happen (see dram_traffic).
+  void set_ddr(DdrController* ddr) { ddr_ = ddr; }
   // Backdoor to DRAM contents for loading inputs (no bus time).
   void set_backdoor(std::function<void(uint64_t, uint8_t*, uint64_t, bool)> f) {
     backdoor_ = std::move(f);
@@ -158,6 +163,7 @@ class Ps7Cpu final : public sc_core::sc_module {
     uint64_t dram_read_bytes = 0, dram_write_bytes = 0;
     uint64_t irq_waits = 0, cache_lines = 0, irqs_handled = 0;
   } st;
+  uint64_t lines_ahead = 0;  // stream lines issued ahead of the kernel (not a report metric)
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 
  private:
@@ -219,6 +225,19 @@ class Ps7Cpu final : public sc_core::sc_module {
   // When the stream next issues a line or finishes, as far as the responses so far tell
   // (false: a response must come first).
   bool stream_wake(sc_core::sc_time& at) const;
+  // The stream's step at time `at` (its thread awake then): the lines completed by then are
+  // free, and a line is issued if one may be; true when the stream is done. With `ahead` the
+  // step is simulated ahead of the kernel (DdrController::ahead_request).
+  struct StreamLines {
+    std::vector<bool> busy;
+    uint64_t rd = 0, wr = 0;  // lines still to issue
+  };
+  bool stream_step(StreamLines& l, const sc_core::sc_time& at, bool ahead);
+  // Runs the stream's steps and the controller's decisions ahead of the kernel up to the next
+  // activity of any other process; true when the stream is done (the thread then waited until
+  // its end).
+  bool stream_ahead(StreamLines& l);
+  DdrController* ddr_ = nullptr;
   std::vector<uint8_t> line_buf_;
   // Lines of the ISS's cache model (Hal::l2_fill, l2_post): the fill and the posted buffers,
   // each with the time its transfer is done (known once the response came).

@@ -67,6 +67,7 @@ ZynqPs::ZynqPs(sc_core::sc_module_name name, const ZynqParams& p)
       p_(p) {
   cpu.m_axi_gp0.bind(m_axi_gp0.s_axi);
   cpu.m_ddr.bind(ddr.s_axi[DdrController::kCpu]);
+  cpu.set_ddr(&ddr);
   for (unsigned i = 0; i < 16; ++i) cpu.irq_f2p[i].bind(irq_f2p[i]);
   cpu.set_backdoor([this](uint64_t a, uint8_t* d, uint64_t n, bool write) {
     if (!ddr.memory().contains(a, n)) throw std::out_of_range("DRAM backdoor outside the DRAM");

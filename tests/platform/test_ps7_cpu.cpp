@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "platform/ps7/zynq_ps.h"
 #include "platform/sc/clock_domain.h"
@@ -134,6 +136,106 @@ TEST(Ps7Cpu, DramTrafficCompetesWithPlMasters) {
   EXPECT_GT(loaded.to_seconds(), 1.5 * alone.to_seconds());
   EXPECT_GT(ps->ddr.port_stats(0).read_bursts, 0u);
 }
+
+// The cost-model line stream ahead of the kernel (cpu.stream_ahead) against the same stream line
+// by line: a PS with a random, rate-limited mix of reads and writes on HP0 and HP2 while the
+// firmware's computes stream reads and writes to the DRAM, some while the PL masters run, some
+// after. Every compute's end, every DDR port's bytes, bursts and wait, the data bus's busy time
+// and turnarounds, the HP port's latencies and stalls and each master's latency, wait and
+// stall time must agree.
+struct StreamRun {
+  Config cfg;
+  ZynqParams zp;
+  std::unique_ptr<ZynqPs> ps;
+  std::vector<std::unique_ptr<TrafficGen>> tgs;
+  std::vector<uint64_t> ends;  // fs: each compute's end
+
+  StreamRun(const std::string& name, bool ahead) {
+    cfg.add_override(std::string("cpu.stream_ahead=") + (ahead ? "true" : "false"));
+    zp.read(cfg);
+    ps = std::make_unique<ZynqPs>(name.c_str(), zp);
+    for (unsigned hp : {0u, 2u}) {
+      TrafficParams tp;
+      tp.enable = true;
+      tp.pattern = "random";
+      tp.read_fraction = 0.6;
+      tp.clock_mhz = 150;
+      tp.rate_mbps = hp ? 700 : 300;
+      tp.total_bytes = hp ? 192 << 10 : 96 << 10;
+      tp.base = 0x10000000 + hp * 0x01000000;
+      tp.seed = 7 + hp;
+      tgs.push_back(std::make_unique<TrafficGen>((name + "_tg" + std::to_string(hp)).c_str(), tp, int(hp)));
+      tgs.back()->m_axi.bind(ps->s_axi_hp[hp].s_axi);
+    }
+    ps->cpu.set_on_exit([] {});
+    ps->cpu.set_firmware([this](Hal& hal) {
+      for (unsigned k = 0; k < 12; ++k) {
+        InstrMix m;
+        m.alu = 3000 * (k % 4);
+        m.dram_read_bytes = (k % 3 + 1) * 20000 + 32 * k;
+        m.dram_write_bytes = (k % 2) * 9000 + (k == 5 ? 50000 : 0);
+        hal.compute(m);
+        ends.push_back(sc_core::sc_time_stamp().value());
+        hal.usleep(0.5 + 0.37 * k);
+      }
+    });
+  }
+  std::vector<double> signature() const {
+    std::vector<double> v(ends.begin(), ends.end());
+    const DdrController& d = ps->ddr;
+    for (unsigned i = 0; i < DdrController::kPorts; ++i) {
+      const auto& s = d.port_stats(i);
+      for (uint64_t x : {s.read_bytes, s.write_bytes, s.read_bursts, s.write_bursts, s.wait_cycles})
+        v.push_back(double(x));
+    }
+    v.push_back(double(d.busy_cycles()));
+    for (unsigned hp : {0u, 2u}) {
+      const auto& s = ps->s_axi_hp[hp].stats();
+      for (uint64_t x : {s.latency_cycles_sum, s.latency_min, s.latency_max, s.stall_cycles})
+        v.push_back(double(x));
+    }
+    for (const auto& tg : tgs)
+      for (uint64_t x : {tg->latency_ps_sum, tg->latency_ps_max, tg->wait_ps, tg->blocked_ps,
+                         static_cast<uint64_t>(tg->finish_time().value())})
+        v.push_back(double(x));
+    return v;
+  }
+};
+
+TEST(Ps7Cpu, StreamAheadEqualsTheLineByLineStream) {
+  // Both in one simulation: the other's processes are always due before the next line, so
+  // the stream that may run ahead finds no stretch to run and must keep to the kernel.
+  StreamRun ahead("a", true), plain("b", false);
+  sc_core::sc_start();
+  ASSERT_EQ(ahead.ends.size(), 12u);
+  ASSERT_EQ(plain.ends.size(), 12u);
+  EXPECT_EQ(ahead.signature(), plain.signature());
+  EXPECT_EQ(plain.ps->cpu.lines_ahead, 0u);
+}
+
+// Alone in its simulation the stream runs ahead for long stretches; the line-by-line stream,
+// alone in another process, gives the figures below (ends in fs, then the counters).
+const std::vector<double>& stream_alone_figures() {
+  static const std::vector<double> v = {
+      14819373269, 52119553926, 97867642494, 120945221833, 152708621452, 244414126238,
+      262062089302, 300003797436, 344128858939, 367451305399, 398489418912, 449553640761, 482112,
+      104128, 15066, 3254, 56701, 0, 0, 0, 0, 0, 62720, 35584, 490, 278, 1668, 120448, 76160, 941,
+      595, 4033, 117532, 35658, 46, 51, 0, 71498, 46, 52, 0, 239024976, 343095, 3450896, 0,
+      327560070735, 479243305, 351239, 8095134, 0, 280992451651};
+  return v;
+}
+
+void stream_alone(bool ahead) {
+  StreamRun r("s", ahead);
+  sc_core::sc_start();
+  ASSERT_EQ(r.ends.size(), 12u);
+  const std::vector<double> got = r.signature();
+  EXPECT_EQ(got, stream_alone_figures());
+  if (ahead) EXPECT_GT(r.ps->cpu.lines_ahead, r.ps->cpu.st.dram_read_bytes / 32 / 2);
+}
+
+TEST(Ps7Cpu, StreamAheadAloneGivesTheLineByLineFigures) { stream_alone(true); }
+TEST(Ps7Cpu, LineByLineStreamAloneGivesItsFigures) { stream_alone(false); }
 
 TEST(Ps7Cpu, InterruptHandlerRunsAfterEntryLatency) {
   Rig r(false);
