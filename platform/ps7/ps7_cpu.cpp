@@ -430,7 +430,8 @@ tlm::tlm_sync_enum Ps7Cpu::ddr_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& p
         ddr_done_.emplace_back(now + d, int(i));
         // The stream's thread wakes only when this completion moves its next step earlier.
         sc_time at;
-        if (stream_.active && stream_wake(at)) stream_ev_.notify(at > now ? at - now : SC_ZERO_TIME);
+        if (stream_.active && !stream_.ahead && stream_wake(at))
+          stream_ev_.notify(at > now ? at - now : SC_ZERO_TIME);
         return tlm::TLM_COMPLETED;
       }
     for (PostedLine& l : l2_lines_)
@@ -517,6 +518,7 @@ bool Ps7Cpu::stream_ahead(StreamLines& l) {
     until = std::min(now + sc_core::sc_time_to_pending_activity(sc_core::sc_get_curr_simcontext()), run_limit());
   bool done = false;
   sc_time at;
+  stream_.ahead = true;  // the responses below need not wake the thread: it is running
   while (true) {
     const bool known = stream_wake(at);
     const sc_time serve = ddr_->ahead_next_serve();
@@ -530,8 +532,8 @@ bool Ps7Cpu::stream_ahead(StreamLines& l) {
       break;
     }
   }
+  stream_.ahead = false;
   ddr_->ahead_end();
-  stream_ev_.cancel();  // the responses above announced times already taken
   if (done) sc_core::wait(at - now);
   return done;
 }

@@ -216,7 +216,7 @@ class Ps7Cpu final : public sc_core::sc_module {
   // flight, the earliest time of the next issue (one per CPU cycle). Its thread sleeps on
   // stream_ev_, notified for the time it next has something to do.
   struct Stream {
-    bool active = false;
+    bool active = false, ahead = false;  // ahead: in stream_ahead()
     uint64_t left = 0;
     unsigned in_flight = 0;
     sc_core::sc_time next_issue;
