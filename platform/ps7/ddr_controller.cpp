@@ -219,8 +219,14 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
   auto& q = q_[pt];
   auto it = q.end();
   while (it != q.begin() && (it - 1)->arrival > r.arrival) --it;  // keep arrival order
+  const bool head = it == q.begin();
   q.insert(it, r);
-  wake_arbiter(now);
+  // A queued request has a wake-up pending for it already: only a new head needs one (the
+  // earliest notification wins).
+  if (head) {
+    const sc_time next = std::max({r.arrival, port_free_[pt], dram_free});
+    wake_.notify(next > now ? next - now : SC_ZERO_TIME);
+  }
   return tlm::TLM_ACCEPTED;
 }
 
