@@ -212,15 +212,21 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
   Req r{&p, now + d, pt, static_cast<unsigned>(src)};
   const sc_time dram_free = ft_.ps(dram_free_ps_);
   if (d == SC_ZERO_TIME && queues_empty() && dram_free <= now && port_free_[pt] <= now) {
-    d = serve(r);  // bus idle: decided at once, early completion on the return path
+    d = serve(r, now);  // bus idle: decided at once, early completion on the return path
     ph = tlm::BEGIN_RESP;
     return tlm::TLM_COMPLETED;
   }
   auto& q = q_[pt];
   auto it = q.end();
   while (it != q.begin() && (it - 1)->arrival > r.arrival) --it;  // keep arrival order
+  const bool head = it == q.begin();
   q.insert(it, r);
-  wake_.notify(d);
+  // A queued request has a wake-up pending for it already: only a new head needs one (the
+  // earliest notification wins).
+  if (head) {
+    const sc_time next = std::max({r.arrival, port_free_[pt], dram_free});
+    wake_.notify(next > now ? next - now : SC_ZERO_TIME);
+  }
   return tlm::TLM_ACCEPTED;
 }
 
@@ -254,42 +260,93 @@ void DdrController::respond(tlm::tlm_generic_payload* p, unsigned src, sc_time d
   s_axi[src]->nb_transport_bw(*p, ph, delay);
 }
 
+// The arbiter decides when the data bus is free and the head of a port's queue is ready (it
+// has arrived and its port is free): it is woken at the first such time, not before.
+void DdrController::wake_arbiter(const sc_time& now) {
+  bool have = false;
+  sc_time next;
+  for (unsigned i = 0; i < kPorts; ++i) {
+    if (q_[i].empty()) continue;
+    const sc_time ready = std::max(q_[i].front().arrival, port_free_[i]);
+    if (!have || ready < next) next = ready, have = true;
+  }
+  if (!have) return;
+  next = std::max(next, ft_.ps(dram_free_ps_));
+  wake_.notify(next > now ? next - now : SC_ZERO_TIME);
+}
+
 void DdrController::arbitrate() {
   sc_time now = sc_core::sc_time_stamp();
   const sc_time dram_free = ft_.ps(dram_free_ps_);
-  if (dram_free > now) {
-    wake_.notify(dram_free - now);
-    return;
-  }
   int pick = -1;
-  sc_time next = sc_core::SC_ZERO_TIME;
-  bool have_next = false;
-  for (unsigned k = 0; k < kPorts; ++k) {
-    unsigned i = (rr_ + k) % kPorts;
-    if (q_[i].empty()) continue;
-    sc_time ready = std::max(q_[i].front().arrival, port_free_[i]);
-    if (ready <= now) {
-      if (pick < 0 || (p_.priority_arbitration && p_.priority[i] > p_.priority[pick])) pick = int(i);
-    } else if (!have_next || ready < next) {
-      next = ready;
-      have_next = true;
+  if (dram_free <= now)
+    for (unsigned k = 0; k < kPorts; ++k) {
+      unsigned i = (rr_ + k) % kPorts;
+      if (q_[i].empty()) continue;
+      sc_time ready = std::max(q_[i].front().arrival, port_free_[i]);
+      if (ready <= now && (pick < 0 || (p_.priority_arbitration && p_.priority[i] > p_.priority[pick])))
+        pick = int(i);
     }
+  if (pick >= 0) {
+    Req r = q_[pick].front();
+    q_[pick].pop_front();
+    rr_ = (static_cast<unsigned>(pick) + 1) % kPorts;
+    sc_time delay = serve(r, now);
+    respond(r.p, r.src, delay);
   }
-  if (pick < 0) {
-    if (have_next) wake_.notify(next - now);
-    return;
-  }
-  Req r = q_[pick].front();
-  q_[pick].pop_front();
-  rr_ = (static_cast<unsigned>(pick) + 1) % kPorts;
-  sc_time delay = serve(r);
-  respond(r.p, r.src, delay);
-  if (!queues_empty()) wake_.notify(ft_.ps(dram_free_ps_) - now);
+  wake_arbiter(now);
 }
 
-sc_time DdrController::serve(const Req& r) {
+// ---- One source ahead of the kernel (the CPU's cost-model line stream) ---------------------
+
+bool DdrController::ahead_begin(unsigned src) {
+  if (p_.device || tracing_ || Timeline::active() || !blocking_.empty()) return false;
+  const unsigned pt = port_of(src);
+  for (unsigned i = 0; i < kPorts; ++i)
+    for (const Req& r : q_[i])
+      if (i != pt || r.src != src) return false;
+  wake_.cancel();  // ahead_end() sets it again
+  return true;
+}
+
+void DdrController::ahead_end() { wake_arbiter(sc_core::sc_time_stamp()); }
+
+sc_time DdrController::ahead_next_serve() const {
+  for (unsigned i = 0; i < kPorts; ++i)
+    if (!q_[i].empty())
+      return std::max({q_[i].front().arrival, port_free_[i], ft_.ps(dram_free_ps_)});
+  return sc_core::sc_max_time();
+}
+
+void DdrController::ahead_serve() {
+  // What arbitrate() does at ahead_next_serve(): the only queue is that of the one source.
+  const sc_time at = ahead_next_serve();
+  for (unsigned i = 0; i < kPorts; ++i) {
+    if (q_[i].empty()) continue;
+    Req r = q_[i].front();
+    q_[i].pop_front();
+    rr_ = (i + 1) % kPorts;
+    const sc_time delay = serve(r, at);
+    respond(r.p, r.src, at - sc_core::sc_time_stamp() + delay);
+    return;
+  }
+}
+
+bool DdrController::ahead_request(unsigned src, tlm::tlm_generic_payload& p, const sc_time& at,
+                                  sc_time& d) {
+  // What nb_fw() does with a request sent at `at` with no delay.
+  const unsigned pt = port_of(src);
+  Req r{&p, at, pt, src};
+  if (queues_empty() && ft_.ps(dram_free_ps_) <= at && port_free_[pt] <= at) {
+    d = at - sc_core::sc_time_stamp() + serve(r, at);
+    return true;
+  }
+  q_[pt].push_back(r);  // it arrives after every queued request
+  return false;
+}
+
+sc_time DdrController::serve(const Req& r, const sc_time& now) {
   tlm::tlm_generic_payload& p = *r.p;
-  sc_time now = sc_core::sc_time_stamp();
   const double now_s = ft_.seconds(now);
   TimeSeries::poll(now_s);
   const double now_ps = now_s * 1e12;
