@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <sys/mman.h>
+#include <unistd.h>
 
 namespace zvp {
 
@@ -48,8 +49,21 @@ class SparseMemory {
   void write(uint64_t addr, const uint8_t* src, uint64_t len) {
     if (!len) return;
     std::memcpy(base_ + addr, src, len);
-    for (uint64_t pg = addr >> kShift, last = (addr + len - 1) >> kShift; pg <= last; ++pg)
-      if (!written_[pg]) written_[pg] = true, ++pages_written_;
+    mark_written(addr, len);
+  }
+  // Clears [addr, addr + len) as write() of zeros would: the whole host pages inside go back
+  // to the kernel (they read as zero and cost nothing until touched again), the edges are set.
+  void zero(uint64_t addr, uint64_t len) {
+    if (!len) return;
+    const uint64_t hp = uint64_t(::sysconf(_SC_PAGESIZE));
+    const uint64_t lo = (addr + hp - 1) / hp * hp, hi = (addr + len) / hp * hp;
+    if (lo >= hi || ::madvise(base_ + lo, hi - lo, MADV_DONTNEED) != 0) {
+      std::memset(base_ + addr, 0, len);
+    } else {
+      std::memset(base_ + addr, 0, lo - addr);
+      std::memset(base_ + hi, 0, addr + len - hi);
+    }
+    mark_written(addr, len);
   }
   // Host view of the whole store (size() bytes). Writes through it are not counted by
   // pages_allocated(); from then on every read copies from the host pages.
@@ -62,6 +76,10 @@ class SparseMemory {
   size_t pages_allocated() const { return pages_written_; }
 
  private:
+  void mark_written(uint64_t addr, uint64_t len) {
+    for (uint64_t pg = addr >> kShift, last = (addr + len - 1) >> kShift; pg <= last; ++pg)
+      if (!written_[pg]) written_[pg] = true, ++pages_written_;
+  }
   bool never_written(uint64_t addr, uint64_t len) const {
     for (uint64_t pg = addr >> kShift, last = (addr + len - 1) >> kShift; pg <= last; ++pg)
       if (written_[pg]) return false;

@@ -531,7 +531,7 @@ struct A9Iss::Impl {
     bool l1 = false, ddr = false;
     double ready = 0;  // L2: when the line is in L1; DDR: when the read was posted
   };
-  std::unordered_map<uint32_t, Arriving> arriving;
+  LineTable<Arriving> arriving;
   std::vector<uint32_t> pf_lines;
   // Tag look-ups the prefetches made (the statistics count the program's accesses only).
   uint64_t l1_pf_allocs = 0, l2_pf_hits = 0, l2_pf_misses = 0;
@@ -595,9 +595,9 @@ struct A9Iss::Impl {
   }
   // A load found line `ln` arriving: it waits for the rest of the transfer.
   void await(uint32_t ln, bool load) {
-    auto it = arriving.find(ln);
-    if (it == arriving.end()) return;
-    const Arriving x = it->second;
+    Arriving* it = arriving.find(ln);
+    if (!it) return;
+    const Arriving x = *it;
     arriving.erase(it);
     if (!load) return;  // a store goes into the store buffer
     ++st.prefetch_hits;
@@ -624,7 +624,7 @@ struct A9Iss::Impl {
       return false;
     }
     st.ddr_read_bytes += kLine;
-    arriving[line >> kLineShift] = Arriving{into_l1, true, cycles + local};
+    arriving.put(line >> kLineShift, Arriving{into_l1, true, cycles + local});
     return true;
   }
   // The PL310's data prefetch on a read request for `line`: the next line plus the offset,
@@ -648,9 +648,8 @@ struct A9Iss::Impl {
       ++l1_pf_allocs;
       if (r.writeback) to_l2(r.victim);
       ++st.l1_prefetches;
-      const auto was = arriving.find(line >> kLineShift);  // the PL310 is already bringing it
-      if (was != arriving.end()) {
-        was->second.l1 = true;
+      if (Arriving* was = arriving.find(line >> kLineShift)) {  // the PL310 is already bringing it
+        was->l1 = true;
         continue;
       }
       if (p.l2) {
@@ -659,7 +658,7 @@ struct A9Iss::Impl {
         if (r2.writeback) post_line(r2.victim, true);
         l2_prefetch(line);
         if (r2.hit) {
-          arriving[line >> kLineShift] = Arriving{true, false, cycles + local + p.l2_hit_cycles};
+          arriving.put(line >> kLineShift, Arriving{true, false, cycles + local + p.l2_hit_cycles});
           continue;
         }
       }
@@ -673,8 +672,7 @@ struct A9Iss::Impl {
     // Lines no load asked for: forgotten once long past (a line transfer takes far less).
     if (arriving.size() > 1024) {
       const double old = cycles + local - 1e6;
-      for (auto it = arriving.begin(); it != arriving.end();)
-        it = it->second.ready < old ? arriving.erase(it) : std::next(it);
+      arriving.erase_if([old](uint32_t, const Arriving& a) { return a.ready < old; });
     }
   }
   // One load or store to the DDR range.
@@ -1211,8 +1209,7 @@ const std::vector<std::vector<uint8_t>>& A9Iss::output(unsigned id) const {
 void A9Iss::load() {
   for (const auto& s : impl_->img.segments) {
     impl_->dram.write(s.addr, s.bytes.data(), s.bytes.size());
-    const std::vector<uint8_t> zeros(s.mem_size - s.bytes.size(), 0);
-    impl_->dram.write(s.addr + s.bytes.size(), zeros.data(), zeros.size());
+    impl_->dram.zero(s.addr + s.bytes.size(), s.mem_size - s.bytes.size());
   }
 }
 

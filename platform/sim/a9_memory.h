@@ -20,7 +20,12 @@
 // then fetches ahead and goes on as long as the program keeps using the lines it fetched; it
 // stops at a 4 KB page boundary (the stream is trained again on the next page). How far
 // ahead it runs (`depth`) and how many misses confirm a stream are not in the TRM: parameters.
+//
+// LineTable: a map from line numbers to small records (the lines a prefetch is bringing), an
+// open-addressing hash table: a look-up that finds nothing costs a probe or two and no heap
+// node is made or freed per line.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -53,6 +58,84 @@ class CacheTags {
   uint32_t sets_;
   std::vector<uint32_t> tag_;  // line address + 1 per set and way, 0 = invalid
   std::vector<uint8_t> dirty_, next_;
+};
+
+// Line number -> T. Keys are line numbers (any value but ~0u); T is copyable.
+template <typename T>
+class LineTable {
+ public:
+  LineTable() { slots_.resize(16); }
+  bool empty() const { return n_ == 0; }
+  size_t size() const { return n_; }
+  // The record of `key`, nullptr if there is none (valid until the next put or erase).
+  T* find(uint32_t key) {
+    for (size_t i = home(key);; i = (i + 1) & mask()) {
+      Slot& s = slots_[i];
+      if (s.key == key) return &s.value;
+      if (s.key == kEmpty) return nullptr;
+    }
+  }
+  // Inserts or replaces the record of `key`.
+  void put(uint32_t key, const T& value) {
+    if (T* v = find(key)) {
+      *v = value;
+      return;
+    }
+    if (2 * (n_ + 1) > slots_.size()) grow();
+    place(key, value);
+    ++n_;
+  }
+  // Removes the record `v` points to (from find).
+  void erase(T* v) {
+    size_t i = static_cast<size_t>(reinterpret_cast<Slot*>(reinterpret_cast<char*>(v) - offsetof(Slot, value)) -
+                                   slots_.data());
+    slots_[i].key = kEmpty;
+    --n_;
+    // Backward shift: the records after it in the probe run move into the gap if their home
+    // allows, so no look-up stops early at the hole.
+    for (size_t j = (i + 1) & mask();; j = (j + 1) & mask()) {
+      Slot& s = slots_[j];
+      if (s.key == kEmpty) return;
+      const size_t h = home(s.key);
+      if (((j - h) & mask()) >= ((j - i) & mask())) {
+        slots_[i] = s;
+        s.key = kEmpty;
+        i = j;
+      }
+    }
+  }
+  // Removes every record for which pred(key, value) is true.
+  template <typename Pred>
+  void erase_if(Pred pred) {
+    std::vector<Slot> old(slots_.size());
+    old.swap(slots_);
+    n_ = 0;
+    for (const Slot& s : old)
+      if (s.key != kEmpty && !pred(s.key, s.value)) place(s.key, s.value), ++n_;
+  }
+
+ private:
+  static constexpr uint32_t kEmpty = ~0u;
+  struct Slot {
+    uint32_t key = kEmpty;
+    T value{};
+  };
+  size_t mask() const { return slots_.size() - 1; }
+  size_t home(uint32_t key) const { return (size_t{key} * 0x9E3779B97F4A7C15ull >> 40) & mask(); }
+  void place(uint32_t key, const T& value) {
+    size_t i = home(key);
+    while (slots_[i].key != kEmpty) i = (i + 1) & mask();
+    slots_[i].key = key;
+    slots_[i].value = value;
+  }
+  void grow() {
+    std::vector<Slot> old(slots_.size() * 2);
+    old.swap(slots_);
+    for (const Slot& s : old)
+      if (s.key != kEmpty) place(s.key, s.value);
+  }
+  std::vector<Slot> slots_;
+  size_t n_ = 0;
 };
 
 struct BranchPredictorParams {

@@ -3,6 +3,9 @@
 
 #include "platform/sim/a9_memory.h"
 
+#include <iterator>
+#include <map>
+
 namespace zvp {
 namespace {
 
@@ -118,6 +121,53 @@ TEST(A9Prefetcher, TwoInterleavedStreamsAndAThirdReplacingTheOldest) {
   EXPECT_TRUE(out.empty());
   pf.used(0x20060, out);
   EXPECT_EQ(out, (std::vector<uint32_t>{0x200A0}));
+}
+
+// The open-addressing table against std::map over random puts, look-ups, erases and purges
+// (keys clustered as line numbers are, so probe runs collide and erases shift records back).
+TEST(LineTable, AgreesWithAnOrderedMap) {
+  LineTable<uint64_t> t;
+  std::map<uint32_t, uint64_t> ref;
+  uint64_t x = 88172645463325252ull;
+  auto rnd = [&x] {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    return x;
+  };
+  for (int step = 0; step < 200000; ++step) {
+    const uint32_t key = uint32_t(rnd() % 3000) * ((step / 50000) % 2 ? 1024u : 1u);
+    switch (rnd() % 8) {
+      case 0: case 1: case 2: {
+        const uint64_t v = rnd();
+        t.put(key, v);
+        ref[key] = v;
+        break;
+      }
+      case 3: case 4: {
+        uint64_t* v = t.find(key);
+        if (v) t.erase(v);
+        ASSERT_EQ(v != nullptr, ref.erase(key) == 1) << step;
+        break;
+      }
+      case 7:
+        if (step % 1000 == 7) {
+          const uint64_t cut = rnd();
+          t.erase_if([cut](uint32_t, uint64_t v) { return v < cut; });
+          for (auto it = ref.begin(); it != ref.end();) it = it->second < cut ? ref.erase(it) : std::next(it);
+          break;
+        }
+        [[fallthrough]];
+      default: {
+        const uint64_t* v = t.find(key);
+        const auto it = ref.find(key);
+        ASSERT_EQ(v != nullptr, it != ref.end()) << step;
+        if (v) {
+          ASSERT_EQ(*v, it->second) << step;
+        }
+      }
+    }
+    ASSERT_EQ(t.size(), ref.size()) << step;
+  }
+  for (const auto& kv : ref) ASSERT_TRUE(t.find(kv.first) && *t.find(kv.first) == kv.second);
 }
 
 }  // namespace

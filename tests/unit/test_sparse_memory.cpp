@@ -49,3 +49,32 @@ TEST(SparseMemory, WritesThroughTheHostViewAreRead) {
   EXPECT_EQ(b[0], 0xC3);
   EXPECT_EQ(b[1], 0);
 }
+
+TEST(SparseMemory, ZeroClearsWhatAWriteOfZerosWould) {
+  SparseMemory m(64ull << 20);
+  const long pg = ::sysconf(_SC_PAGESIZE);
+  const uint64_t at = 3 * uint64_t(pg) - 100, len = 5 * uint64_t(pg) + 300;  // odd edges, whole pages inside
+  std::vector<uint8_t> ones(len + 400, 0xFF);
+  m.write(at - 200, ones.data(), ones.size());
+  uint8_t* host = m.data();
+  m.zero(at, len);
+  std::vector<uint8_t> r(len + 400, 0x5A);
+  m.read(at - 200, r.data(), r.size());
+  for (size_t i = 0; i < r.size(); ++i) {
+    const bool inside = i >= 200 && i < 200 + len;
+    ASSERT_EQ(r[i], inside ? 0 : 0xFF) << i;
+  }
+  // A page handed back reads as zero through the host view and takes writes again.
+  host[at + uint64_t(pg)] = 7;
+  m.read(at + uint64_t(pg), r.data(), 2);
+  EXPECT_EQ(r[0], 7);
+  EXPECT_EQ(r[1], 0);
+  // A range within one host page.
+  m.write(16, ones.data(), 64);
+  m.zero(20, 8);
+  m.read(16, r.data(), 16);
+  EXPECT_EQ(r[3], 0xFF);
+  EXPECT_EQ(r[4], 0);
+  EXPECT_EQ(r[11], 0);
+  EXPECT_EQ(r[12], 0xFF);
+}
