@@ -166,6 +166,12 @@ ElfImage ElfImage::read(const std::string& path) {
     for (unsigned i = 0; i < eh.e_shnum; ++i) {
       Elf32_Shdr sh;
       std::memcpy(&sh, d.data() + eh.e_shoff + i * sizeof sh, sizeof sh);
+      if ((sh.sh_flags & SHF_ALLOC) && (sh.sh_flags & SHF_EXECINSTR) && sh.sh_size) {
+        const uint32_t end = sh.sh_addr + sh.sh_size;
+        if (img.code_begin == img.code_end) img.code_begin = sh.sh_addr, img.code_end = end;
+        img.code_begin = std::min(img.code_begin, sh.sh_addr);
+        img.code_end = std::max(img.code_end, end);
+      }
       if (sh.sh_type != SHT_SYMTAB || sh.sh_link >= eh.e_shnum) continue;
       Elf32_Shdr st;
       std::memcpy(&st, d.data() + eh.e_shoff + sh.sh_link * sizeof st, sizeof st);
@@ -535,6 +541,31 @@ struct A9Iss::Impl {
   std::vector<uint32_t> pf_lines;
   // Tag look-ups the prefetches made (the statistics count the program's accesses only).
   uint64_t l1_pf_allocs = 0, l2_pf_hits = 0, l2_pf_misses = 0;
+  // Lines hit in L1 lately (besides last_line) whose next access is a plain L1 hit: each is in
+  // L1 (dirty if `dirty`) and no prefetch is bringing it. Its eviction, invalidation or clean, or
+  // a prefetch of it, drops it (forget).
+  struct RecentHit {
+    uint32_t line = ~0u;
+    bool dirty = false;
+  };
+  RecentHit recent_hits[4];
+  unsigned recent_next = 0;
+  void remember(uint32_t ln, bool write) {
+    for (RecentHit& h : recent_hits)
+      if (h.line == ln) {
+        h.dirty |= write;
+        return;
+      }
+    recent_hits[recent_next] = RecentHit{ln, write};
+    recent_next = (recent_next + 1) % 4;
+  }
+  void forget(uint32_t ln) {
+    for (RecentHit& h : recent_hits)
+      if (h.line == ln) h.line = ~0u;
+  }
+  void evicted(const CacheTags::Access& r) {
+    if (r.evicted) forget(r.victim >> kLineShift);
+  }
   uint32_t last_line = ~0u;  // the line of the last access (it is in L1) ...
   bool last_dirty = false;   // ... and whether that access wrote it
   uint64_t last_hits = 0;    // accesses to that line, not looked up again
@@ -624,6 +655,7 @@ struct A9Iss::Impl {
       return false;
     }
     st.ddr_read_bytes += kLine;
+    forget(line >> kLineShift);
     arriving.put(line >> kLineShift, Arriving{into_l1, true, cycles + local});
     return true;
   }
@@ -645,6 +677,7 @@ struct A9Iss::Impl {
       const uint32_t line = pf_lines[k];
       if (line >= dram.size() || l1.contains(line)) continue;
       const CacheTags::Access r = l1.access(line, false);
+      evicted(r);
       ++l1_pf_allocs;
       if (r.writeback) to_l2(r.victim);
       ++st.l1_prefetches;
@@ -658,11 +691,13 @@ struct A9Iss::Impl {
         if (r2.writeback) post_line(r2.victim, true);
         l2_prefetch(line);
         if (r2.hit) {
+          forget(line >> kLineShift);
           arriving.put(line >> kLineShift, Arriving{true, false, cycles + local + p.l2_hit_cycles});
           continue;
         }
       }
       if (!prefetch_read(line, true)) {
+        forget(line >> kLineShift);
         l1.invalidate(line);
         if (p.l2) l2.invalidate(line);
         --st.l1_prefetches;
@@ -684,12 +719,19 @@ struct A9Iss::Impl {
     }
     last_line = ln;
     last_dirty = write;
+    for (const RecentHit& h : recent_hits)
+      if (h.line == ln && (h.dirty || !write)) {  // what the look-up below would do
+        ++last_hits;
+        return;
+      }
     const CacheTags::Access r = l1.access(a, write);
     if (r.hit) {
       if (!arriving.empty()) await(ln, !write);
+      remember(ln, write);
       if (!pf_lines.empty()) l1_prefetches();
       return;
     }
+    evicted(r);
     if (r.writeback) to_l2(r.victim);
     if (!write && p.l1_prefetch) pf.miss(a, pf_lines);
     const uint32_t line = ln << kLineShift;
@@ -717,6 +759,7 @@ struct A9Iss::Impl {
   // the same line beside it).
   void l2_maintenance(uint32_t a, uint32_t pa) {
     last_line = ~0u;
+    for (RecentHit& h : recent_hits) h.line = ~0u;
     const uint32_t line = pa & ~(kLine - 1);
     if (a == kL2cSync) {
       sync();
@@ -1118,6 +1161,15 @@ struct A9Iss::Impl {
     static_cast<Impl*>(u)->data_access(uint32_t(addr), type == UC_MEM_WRITE);
   }
 
+  // A store to a read-only mapped DRAM page (open): into the store's bytes. An unaligned one is
+  // offered again byte by byte, each with its own value: the same bytes again.
+  static bool on_store(uc_engine*, uc_mem_type, uint64_t addr, int size, int64_t value, void* u) {
+    Impl& s = *static_cast<Impl*>(u);
+    const uint64_t v = static_cast<uint64_t>(value);
+    if (size < 1 || size > 8 || !s.dram.contains(addr, uint64_t(size))) return false;
+    std::memcpy(s.dram.data() + addr, &v, size_t(size));  // little-endian host and guest
+    return true;
+  }
   static bool on_unmapped(uc_engine*, uc_mem_type, uint64_t addr, int, int64_t, void* u) {
     Impl& s = *static_cast<Impl*>(u);
     s.fault = "access to the unmapped address " + hex32(addr) + " (pc " + hex32(s.reg(UC_ARM_REG_PC)) + ")";
@@ -1149,7 +1201,26 @@ struct A9Iss::Impl {
     // The DDR: the store's own bytes (one contiguous host range), so the CPU and the PL
     // masters see the same memory.
     const uint64_t dram_bytes = std::min<uint64_t>(dram.size(), kGp0Base) & ~uint64_t(0xFFF);
-    if (dram_bytes) check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, dram.data()), "DRAM");
+    // The pages of the program's code are plain RAM. Every other page is mapped read-only and
+    // its stores are done by on_store: unicorn then discards them instead of looking for
+    // translated code to invalidate on every store (no code is translated there).
+    const uint64_t code_lo = img.code_begin & ~uint64_t(0xFFF),
+                   code_hi = std::min<uint64_t>(dram_bytes, (uint64_t(img.code_end) + 0xFFF) & ~uint64_t(0xFFF));
+    if (code_lo >= code_hi) {
+      if (dram_bytes) check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, dram.data()), "DRAM");
+    } else {
+      auto map = [&](uint64_t lo, uint64_t hi, bool code) {
+        if (lo >= hi) return;
+        check(uc_mem_map_ptr(uc, lo, hi - lo, UC_PROT_ALL, dram.data() + lo), "DRAM");
+        if (!code) check(uc_mem_protect(uc, lo, hi - lo, UC_PROT_READ | UC_PROT_EXEC), "DRAM stores");
+      };
+      map(0, code_lo, false);
+      map(code_lo, code_hi, true);
+      map(code_hi, dram_bytes, false);
+      uc_hook h;
+      check(uc_hook_add(uc, &h, UC_HOOK_MEM_WRITE_PROT, reinterpret_cast<void*>(on_store), this, 0, dram_bytes - 1),
+            "DRAM store hook");
+    }
     check(uc_mmio_map(uc, kGp0Base, kGp0Size, gp_rd, this, gp_wr, this), "M_AXI_GP0 window");
     check(uc_mmio_map(uc, kUartBase, kUartSize, ppi_rd<kUartBase>, this, ppi_wr<kUartBase>, this), "UART");
     check(uc_mmio_map(uc, kSlcrBase, kSlcrSize, ppi_rd<kSlcrBase>, this, ppi_wr<kSlcrBase>, this), "SLCR");

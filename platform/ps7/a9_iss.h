@@ -99,6 +99,8 @@ struct ElfImage {
   };
   uint32_t entry = 0;
   std::vector<Segment> segments;
+  // The extent of the executable sections (code_begin == code_end: the file names none).
+  uint32_t code_begin = 0, code_end = 0;
   std::map<std::string, uint32_t> symbols;
   // std::runtime_error naming the file and what is wrong.
   static ElfImage read(const std::string& path);

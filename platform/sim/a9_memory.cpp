@@ -49,9 +49,10 @@ CacheTags::Access CacheTags::access(uint32_t addr, bool write) {
   if (w < 0) {
     w = next_[set];
     next_[set] = uint8_t((w + 1) % ways_);
+    r.evicted = true;
+    r.victim = (tag_[base + w] - 1) << shift_;
     if (dirty_[base + w]) {
       r.writeback = true;
-      r.victim = (tag_[base + w] - 1) << shift_;
       ++writebacks;
     }
   }

@@ -38,7 +38,8 @@ class CacheTags {
 
   struct Access {
     bool hit = false;
-    bool writeback = false;   // a dirty line was evicted to make room ...
+    bool evicted = false;     // a valid line was replaced to make room ...
+    bool writeback = false;   // ... a dirty one ...
     uint32_t victim = 0;      // ... this one (its first byte)
   };
   // Looks `addr` up; a miss allocates the line (marked dirty when `write`).

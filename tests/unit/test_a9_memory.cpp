@@ -13,11 +13,13 @@ TEST(CacheTags, HitsMissesAndRoundRobinVictims) {
   CacheTags c(256, 2, 32);  // 4 sets of 2 ways: set = bits 5-6 of the address
   EXPECT_FALSE(c.access(0x000, false).hit);
   EXPECT_TRUE(c.access(0x01C, false).hit);  // the same line
-  EXPECT_FALSE(c.access(0x080, true).hit);  // set 0, way 1, dirty
+  EXPECT_FALSE(c.access(0x080, true).evicted);  // set 0, way 1 (invalid before), dirty
   // A third line in set 0: both ways valid, round-robin evicts way 0 (clean: no write-back).
   CacheTags::Access a = c.access(0x100, false);
   EXPECT_FALSE(a.hit);
   EXPECT_FALSE(a.writeback);
+  EXPECT_TRUE(a.evicted);
+  EXPECT_EQ(a.victim, 0x000u);
   EXPECT_FALSE(c.contains(0x000));
   // The next victim in set 0 is way 1, the dirty line 0x080: written back.
   a = c.access(0x180, false);
