@@ -566,6 +566,7 @@ struct A9Iss::Impl {
   void evicted(const CacheTags::Access& r) {
     if (r.evicted) forget(r.victim >> kLineShift);
   }
+  uint32_t code_lo = 0, code_hi = 0;  // the program's code (on_store)
   uint32_t last_line = ~0u;  // the line of the last access (it is in L1) ...
   bool last_dirty = false;   // ... and whether that access wrote it
   uint64_t last_hits = 0;    // accesses to that line, not looked up again
@@ -1161,13 +1162,17 @@ struct A9Iss::Impl {
     static_cast<Impl*>(u)->data_access(uint32_t(addr), type == UC_MEM_WRITE);
   }
 
-  // A store to a read-only mapped DRAM page (open): into the store's bytes. An unaligned one is
-  // offered again byte by byte, each with its own value: the same bytes again.
-  static bool on_store(uc_engine*, uc_mem_type, uint64_t addr, int size, int64_t value, void* u) {
+  // A store to the DRAM (mapped read-only, open): into the store's bytes. An unaligned one is
+  // offered again byte by byte, each with its own value: the same bytes again. Translated code
+  // of the bytes a store into the program's code changed is dropped (the block that stored
+  // goes on as translated, as a core goes on with what it fetched until an ISB).
+  static bool on_store(uc_engine* uc, uc_mem_type, uint64_t addr, int size, int64_t value, void* u) {
     Impl& s = *static_cast<Impl*>(u);
     const uint64_t v = static_cast<uint64_t>(value);
     if (size < 1 || size > 8 || !s.dram.contains(addr, uint64_t(size))) return false;
     std::memcpy(s.dram.data() + addr, &v, size_t(size));  // little-endian host and guest
+    if (addr < s.code_hi && addr + uint64_t(size) > s.code_lo)
+      uc_ctl_remove_cache(uc, uint64_t(addr), uint64_t(addr + uint64_t(size)));
     return true;
   }
   static bool on_unmapped(uc_engine*, uc_mem_type, uint64_t addr, int, int64_t, void* u) {
@@ -1201,25 +1206,22 @@ struct A9Iss::Impl {
     // The DDR: the store's own bytes (one contiguous host range), so the CPU and the PL
     // masters see the same memory.
     const uint64_t dram_bytes = std::min<uint64_t>(dram.size(), kGp0Base) & ~uint64_t(0xFFF);
-    // The pages of the program's code are plain RAM. Every other page is mapped read-only and
-    // its stores are done by on_store: unicorn then discards them instead of looking for
-    // translated code to invalidate on every store (no code is translated there).
-    const uint64_t code_lo = img.code_begin & ~uint64_t(0xFFF),
-                   code_hi = std::min<uint64_t>(dram_bytes, (uint64_t(img.code_end) + 0xFFF) & ~uint64_t(0xFFF));
-    if (code_lo >= code_hi) {
-      if (dram_bytes) check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, dram.data()), "DRAM");
-    } else {
-      auto map = [&](uint64_t lo, uint64_t hi, bool code) {
-        if (lo >= hi) return;
-        check(uc_mem_map_ptr(uc, lo, hi - lo, UC_PROT_ALL, dram.data() + lo), "DRAM");
-        if (!code) check(uc_mem_protect(uc, lo, hi - lo, UC_PROT_READ | UC_PROT_EXEC), "DRAM stores");
-      };
-      map(0, code_lo, false);
-      map(code_lo, code_hi, true);
-      map(code_hi, dram_bytes, false);
+    // Mapped read-only, the stores done by on_store: unicorn then discards each store instead of
+    // looking for translated code to invalidate (notdirty_write, on every store to RAM);
+    // on_store invalidates the translations of what a store into the program's code changed.
+    if (dram_bytes) {
+      check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, dram.data()), "DRAM");
+      check(uc_mem_protect(uc, 0, dram_bytes, UC_PROT_READ | UC_PROT_EXEC), "DRAM stores");
       uc_hook h;
       check(uc_hook_add(uc, &h, UC_HOOK_MEM_WRITE_PROT, reinterpret_cast<void*>(on_store), this, 0, dram_bytes - 1),
             "DRAM store hook");
+      code_lo = img.code_begin, code_hi = img.code_end;
+      if (code_lo >= code_hi)  // no section headers: the loadable segments
+        for (const auto& sg : img.segments) {
+          if (code_lo >= code_hi) code_lo = sg.addr, code_hi = sg.addr;
+          code_lo = std::min(code_lo, sg.addr);
+          code_hi = std::max(code_hi, sg.addr + sg.mem_size);
+        }
     }
     check(uc_mmio_map(uc, kGp0Base, kGp0Size, gp_rd, this, gp_wr, this), "M_AXI_GP0 window");
     check(uc_mmio_map(uc, kUartBase, kUartSize, ppi_rd<kUartBase>, this, ppi_wr<kUartBase>, this), "UART");

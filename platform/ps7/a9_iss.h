@@ -1,7 +1,10 @@
 // Instruction-set simulation of the PS's Cortex-A9 (cpu.mode = iss): a bare-metal ARM ELF
 // (firmware/arm) executes in the CPU's firmware thread on unicorn (UC_CPU_ARM_CORTEX_A9).
 // - The DDR is the DDR controller's storage, mapped as one range: the CPU and the PL masters
-//   see the same bytes (no cache between them: a store is in DRAM at once).
+//   see the same bytes (no cache between them: a store is in DRAM at once). It is mapped
+//   read-only and a hook does the stores (unicorn 2.0's store to RAM looks for translated code
+//   to invalidate each time); a store into the program's code drops the translations of the
+//   bytes it changed.
 // - M_AXI_GP0 (0x4000_0000-0x7FFF_FFFF) is MMIO through the Hal: every access is a TLM
 //   transaction with its latency, the firmware thread waits for it.
 // - The PS peripherals the BSP touches are modelled locally: the GIC distributor and CPU

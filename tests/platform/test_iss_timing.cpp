@@ -69,14 +69,15 @@ using Rig = test::PsRig;
 
 // Runs the program from `entry` with N = n, the stride and the buffer; its statistics.
 A9Iss::Stats run(Hal& hal, ZynqPs& ps, Entry entry, uint32_t n, uint32_t stride = 0, IssParams p = IssParams(),
-                 uint32_t op = 0) {
+                 uint32_t op = 0, const std::vector<uint32_t>& program = {}) {
   p.enabled = true;
   ElfImage img;
   img.entry = kCode + entry;
   ElfImage::Segment s;
   s.addr = kCode;
-  s.mem_size = sizeof kProgram;
-  s.bytes.assign(reinterpret_cast<const uint8_t*>(kProgram), reinterpret_cast<const uint8_t*>(kProgram) + sizeof kProgram);
+  const uint8_t* words = reinterpret_cast<const uint8_t*>(program.empty() ? kProgram : program.data());
+  s.mem_size = uint32_t(program.empty() ? sizeof kProgram : 4 * program.size());
+  s.bytes.assign(words, words + s.mem_size);
   img.segments.push_back(s);
   SparseMemory& dram = ps.ddr.memory();
   A9Iss iss(p, ps.cpu.params().cpi, img, dram);
@@ -314,6 +315,39 @@ TEST(IssTiming, FlushRangeWritesTheDirtyLinesBackToTheDdr) {
   EXPECT_EQ(inv.l2_writebacks, 0u);
   EXPECT_EQ(inv.ddr_write_bytes, 0u);
   EXPECT_EQ(inv.ddr_read_bytes, flush.ddr_read_bytes);
+}
+
+// Stores of every size, unaligned ones (one across a 4 KB page) and a store into the program's
+// own code: the bytes in the DRAM are those the ARM semantics give, and the patched instruction
+// runs the new way although it had been translated before (the DRAM is mapped read-only with
+// the stores done beside unicorn, see A9Iss::Impl::open).
+//   0x00 r8 = 0x01000000 (kBuffer), r1 = 0x12345678
+//   0x10 str r1, [r8]; strh r1, [r8, #5]; strb r1, [r8, #9]; str r1, [r8, #13]; str r1, [r8, #4094]
+//   0x24 r2 = r1, r3 = 0x55; strd r2, r3, [r8, #16]
+//   0x30 bl target (r0 = 0); r4 = "mov r0, #1" (literal at 0x60); str r4, [target]; bl target;
+//        str r0, [r8, #32]; semihosting SYS_EXIT
+//   0x58 target: mov r0, #0; bx lr
+TEST(IssMemory, StoresOfEverySizeAndAStoreIntoTheCode) {
+  if (!iss_ready()) GTEST_SKIP() << "built without the ISS (libunicorn-dev, libcapstone-dev)";
+  const std::vector<uint32_t> prog = {
+      0xE3008000, 0xE3408100, 0xE3051678, 0xE3411234, 0xE5881000, 0xE1C810B5, 0xE5C81009, 0xE588100D,
+      0xE5881FFE, 0xE1A02001, 0xE3A03055, 0xE1C821F0, 0xEB000008, 0xE59F4024, 0xE28F5018, 0xE5854000,
+      0xEB000004, 0xE5880020, 0xE3A00018, 0xE3001026, 0xE3401002, 0xEF123456, 0xE3A00000, 0xE12FFF1E,
+      0xE3A00001,
+  };
+  Rig rig;
+  std::vector<uint8_t> got(4100, 0xEE);
+  rig.ps->cpu.set_firmware([&](Hal& hal) {
+    run(hal, *rig.ps, Entry(0), 0, 0, IssParams(), 0, prog);
+    rig.ps->ddr.memory().read(kBuffer, got.data(), got.size());
+  });
+  sc_core::sc_start();
+  const std::vector<uint8_t> head = {0x78, 0x56, 0x34, 0x12, 0, 0x78, 0x56, 0, 0, 0x78, 0, 0, 0, 0x78, 0x56, 0x34,
+                                     0x78, 0x56, 0x34, 0x12, 0x55, 0, 0, 0};
+  EXPECT_EQ(std::vector<uint8_t>(got.begin(), got.begin() + 24), head);
+  EXPECT_EQ(std::vector<uint8_t>(got.begin() + 32, got.begin() + 36), (std::vector<uint8_t>{1, 0, 0, 0}));
+  EXPECT_EQ(std::vector<uint8_t>(got.begin() + 4094, got.begin() + 4098), (std::vector<uint8_t>{0x78, 0x56, 0x34, 0x12}));
+  EXPECT_EQ(got[4098], 0);
 }
 
 }  // namespace
