@@ -490,6 +490,7 @@ struct A9Iss::Impl {
   std::string uart, uart_line;
 
   double local = 0;  // cycles executed ahead of SystemC time
+  double quantum = 0;  // p.quantum_cycles
   double cycles = 0;  // executed and memory-stall cycles up to SystemC time (st.cycles rounds)
   // Cycles the firmware declared as busy-waiting (ZVP_SIM_IDLE_BEGIN .. END), and where the
   // open span began (-1: none).
@@ -592,7 +593,9 @@ struct A9Iss::Impl {
 
   Impl(const IssParams& pp, const CpiTable& c, ElfImage i, SparseMemory& d)
       : p(pp), cpi(c), img(std::move(i)), dram(d), l1(pp.l1d_kb * 1024, pp.l1d_ways, kLine),
-        l2(pp.l2_kb * 1024, pp.l2_ways, kLine), bp(pp.bp), pf(pp.prefetch) {}
+        l2(pp.l2_kb * 1024, pp.l2_ways, kLine), bp(pp.bp), pf(pp.prefetch) {
+    quantum = p.quantum_cycles;
+  }
 
   sc_core::sc_time ahead() const { return sc_core::sc_time(local * period_s, sc_core::SC_SEC); }
   // The L2's line transfers on the DDR port: posted `local` cycles ahead (SystemC time is
@@ -713,11 +716,15 @@ struct A9Iss::Impl {
   }
   // One load or store to the DDR range.
   void data_access(uint32_t a, bool write) {
-    const uint32_t ln = a >> kLineShift;
-    if (ln == last_line && (last_dirty || !write)) {
+    if ((a >> kLineShift) == last_line && (last_dirty || !write)) {
       ++last_hits;
       return;
     }
+    look_up(a, write);
+  }
+  // An access data_access could not answer from the last line.
+  __attribute__((noinline)) void look_up(uint32_t a, bool write) {
+    const uint32_t ln = a >> kLineShift;
     last_line = ln;
     last_dirty = write;
     for (const RecentHit& h : recent_hits)
@@ -1080,56 +1087,64 @@ struct A9Iss::Impl {
   static void on_block(uc_engine* uc, uint64_t addr, uint32_t size, void* u) {
     Impl& s = *static_cast<Impl*>(u);
     if (s.pending) s.resolve_branch(uint32_t(addr));
-    if (s.local >= s.p.quantum_cycles || s.synced) {
-      // SystemC time catches up with the CPU's; a pending interrupt is taken before this
-      // block (the hook runs before it: stopped here, the block has not run).
-      s.sync();
-      s.synced = false;
-      if (!(s.reg(UC_ARM_REG_CPSR) & kCpsrI) && s.highest_pending() >= 0) {
-        s.quantum_stop = true;
-        uc_emu_stop(uc);
-        return;
-      }
+    if ((s.local >= s.quantum || s.synced) && s.catch_up()) {
+      uc_emu_stop(uc);
+      return;
     }
     Recent& rc = s.recent[(addr >> 1) & (s.recent.size() - 1)];
     if (rc.addr != addr) rc.addr = addr, rc.b = &s.blocks[addr];
     Block& b = *rc.b;
-    if (b.size != size || (size && !b.instructions)) {
-      s.count_runs(b);
-      std::vector<uint8_t> code(size);
-      b.size = size;
-      b.instructions = 0;
-      b.cycles = 0;
-      for (unsigned& k : b.by_class) k = 0;
-      if (size && uc_mem_read(uc, addr, code.data(), size) == UC_ERR_OK) {
-        const bool thumb = s.reg(UC_ARM_REG_CPSR) & kCpsrT;
-        if (s.p.block_timing || s.p.branch_prediction) {
-          const IssBlockCost c = iss_block_cost(code.data(), size, uint32_t(addr), thumb, s.cpi);
-          b.instructions = c.instructions;
-          b.cycles = s.p.block_timing ? c.cycles : c.instructions * s.p.cycles_per_instruction;
-          for (int k = 0; k < kA9OpCount; ++k) b.by_class[k] = c.by_class[k];
-          b.exit = s.p.branch_prediction ? c.exit : IssExit::kNone;
-          b.exit_conditional = c.exit_conditional;
-          b.exit_pc = c.exit_pc;
-          b.end = uint32_t(addr) + size;
-        } else {
-          b.instructions = thumb ? 0 : size / 4;
-          if (thumb) {  // 16- or 32-bit encodings
-            for (uint32_t k = 0; k + 1 < size; ++b.instructions) {
-              const uint16_t hw = uint16_t(code[k] | code[k + 1] << 8);
-              k += ((hw >> 11) >= 0x1D) ? 4 : 2;
-            }
-          }
-          b.cycles = b.instructions * s.p.cycles_per_instruction;
-        }
-        ++s.st.blocks_decoded;
-      }
-    }
+    if (b.size != size || (size && !b.instructions)) s.decode(b, addr, size);
     if (b.exit != IssExit::kNone) s.pending = &b;
     s.local += b.cycles;
     s.st.instructions += b.instructions;
     ++s.st.blocks_executed;
     ++b.runs;
+  }
+  // SystemC time catches up with the CPU's; true when a pending interrupt is to be taken before
+  // the block whose hook runs (stopped there, the block has not run).
+  __attribute__((noinline)) bool catch_up() {
+    sync();
+    synced = false;
+    if (!(reg(UC_ARM_REG_CPSR) & kCpsrI) && highest_pending() >= 0) {
+      quantum_stop = true;
+      return true;
+    }
+    return false;
+  }
+  // Decodes and costs the block of `size` bytes at `addr` into `b` (its first run, or its code
+  // changed size).
+  __attribute__((noinline)) void decode(Block& b, uint64_t addr, uint32_t size) {
+    Impl& s = *this;
+    s.count_runs(b);
+    std::vector<uint8_t> code(size);
+    b.size = size;
+    b.instructions = 0;
+    b.cycles = 0;
+    for (unsigned& k : b.by_class) k = 0;
+    if (size && uc_mem_read(uc, addr, code.data(), size) == UC_ERR_OK) {
+      const bool thumb = s.reg(UC_ARM_REG_CPSR) & kCpsrT;
+      if (s.p.block_timing || s.p.branch_prediction) {
+        const IssBlockCost c = iss_block_cost(code.data(), size, uint32_t(addr), thumb, s.cpi);
+        b.instructions = c.instructions;
+        b.cycles = s.p.block_timing ? c.cycles : c.instructions * s.p.cycles_per_instruction;
+        for (int k = 0; k < kA9OpCount; ++k) b.by_class[k] = c.by_class[k];
+        b.exit = s.p.branch_prediction ? c.exit : IssExit::kNone;
+        b.exit_conditional = c.exit_conditional;
+        b.exit_pc = c.exit_pc;
+        b.end = uint32_t(addr) + size;
+      } else {
+        b.instructions = thumb ? 0 : size / 4;
+        if (thumb) {  // 16- or 32-bit encodings
+          for (uint32_t k = 0; k + 1 < size; ++b.instructions) {
+            const uint16_t hw = uint16_t(code[k] | code[k + 1] << 8);
+            k += ((hw >> 11) >= 0x1D) ? 4 : 2;
+          }
+        }
+        b.cycles = b.instructions * s.p.cycles_per_instruction;
+      }
+      ++s.st.blocks_decoded;
+    }
   }
 
   static void on_intr(uc_engine* uc, uint32_t intno, void* u) {
