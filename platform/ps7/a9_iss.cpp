@@ -166,6 +166,12 @@ ElfImage ElfImage::read(const std::string& path) {
     for (unsigned i = 0; i < eh.e_shnum; ++i) {
       Elf32_Shdr sh;
       std::memcpy(&sh, d.data() + eh.e_shoff + i * sizeof sh, sizeof sh);
+      if ((sh.sh_flags & SHF_ALLOC) && (sh.sh_flags & SHF_EXECINSTR) && sh.sh_size) {
+        const uint32_t end = sh.sh_addr + sh.sh_size;
+        if (img.code_begin == img.code_end) img.code_begin = sh.sh_addr, img.code_end = end;
+        img.code_begin = std::min(img.code_begin, sh.sh_addr);
+        img.code_end = std::max(img.code_end, end);
+      }
       if (sh.sh_type != SHT_SYMTAB || sh.sh_link >= eh.e_shnum) continue;
       Elf32_Shdr st;
       std::memcpy(&st, d.data() + eh.e_shoff + sh.sh_link * sizeof st, sizeof st);
@@ -484,6 +490,7 @@ struct A9Iss::Impl {
   std::string uart, uart_line;
 
   double local = 0;  // cycles executed ahead of SystemC time
+  double quantum = 0;  // p.quantum_cycles
   double cycles = 0;  // executed and memory-stall cycles up to SystemC time (st.cycles rounds)
   // Cycles the firmware declared as busy-waiting (ZVP_SIM_IDLE_BEGIN .. END), and where the
   // open span began (-1: none).
@@ -531,10 +538,36 @@ struct A9Iss::Impl {
     bool l1 = false, ddr = false;
     double ready = 0;  // L2: when the line is in L1; DDR: when the read was posted
   };
-  std::unordered_map<uint32_t, Arriving> arriving;
+  LineTable<Arriving> arriving;
   std::vector<uint32_t> pf_lines;
   // Tag look-ups the prefetches made (the statistics count the program's accesses only).
   uint64_t l1_pf_allocs = 0, l2_pf_hits = 0, l2_pf_misses = 0;
+  // Lines hit in L1 lately (besides last_line) whose next access is a plain L1 hit: each is in
+  // L1 (dirty if `dirty`) and no prefetch is bringing it. Its eviction, invalidation or clean, or
+  // a prefetch of it, drops it (forget).
+  struct RecentHit {
+    uint32_t line = ~0u;
+    bool dirty = false;
+  };
+  RecentHit recent_hits[4];
+  unsigned recent_next = 0;
+  void remember(uint32_t ln, bool write) {
+    for (RecentHit& h : recent_hits)
+      if (h.line == ln) {
+        h.dirty |= write;
+        return;
+      }
+    recent_hits[recent_next] = RecentHit{ln, write};
+    recent_next = (recent_next + 1) % 4;
+  }
+  void forget(uint32_t ln) {
+    for (RecentHit& h : recent_hits)
+      if (h.line == ln) h.line = ~0u;
+  }
+  void evicted(const CacheTags::Access& r) {
+    if (r.evicted) forget(r.victim >> kLineShift);
+  }
+  uint32_t code_lo = 0, code_hi = 0;  // the program's code (on_store)
   uint32_t last_line = ~0u;  // the line of the last access (it is in L1) ...
   bool last_dirty = false;   // ... and whether that access wrote it
   uint64_t last_hits = 0;    // accesses to that line, not looked up again
@@ -560,7 +593,9 @@ struct A9Iss::Impl {
 
   Impl(const IssParams& pp, const CpiTable& c, ElfImage i, SparseMemory& d)
       : p(pp), cpi(c), img(std::move(i)), dram(d), l1(pp.l1d_kb * 1024, pp.l1d_ways, kLine),
-        l2(pp.l2_kb * 1024, pp.l2_ways, kLine), bp(pp.bp), pf(pp.prefetch) {}
+        l2(pp.l2_kb * 1024, pp.l2_ways, kLine), bp(pp.bp), pf(pp.prefetch) {
+    quantum = p.quantum_cycles;
+  }
 
   sc_core::sc_time ahead() const { return sc_core::sc_time(local * period_s, sc_core::SC_SEC); }
   // The L2's line transfers on the DDR port: posted `local` cycles ahead (SystemC time is
@@ -595,9 +630,9 @@ struct A9Iss::Impl {
   }
   // A load found line `ln` arriving: it waits for the rest of the transfer.
   void await(uint32_t ln, bool load) {
-    auto it = arriving.find(ln);
-    if (it == arriving.end()) return;
-    const Arriving x = it->second;
+    Arriving* it = arriving.find(ln);
+    if (!it) return;
+    const Arriving x = *it;
     arriving.erase(it);
     if (!load) return;  // a store goes into the store buffer
     ++st.prefetch_hits;
@@ -624,7 +659,8 @@ struct A9Iss::Impl {
       return false;
     }
     st.ddr_read_bytes += kLine;
-    arriving[line >> kLineShift] = Arriving{into_l1, true, cycles + local};
+    forget(line >> kLineShift);
+    arriving.put(line >> kLineShift, Arriving{into_l1, true, cycles + local});
     return true;
   }
   // The PL310's data prefetch on a read request for `line`: the next line plus the offset,
@@ -645,12 +681,12 @@ struct A9Iss::Impl {
       const uint32_t line = pf_lines[k];
       if (line >= dram.size() || l1.contains(line)) continue;
       const CacheTags::Access r = l1.access(line, false);
+      evicted(r);
       ++l1_pf_allocs;
       if (r.writeback) to_l2(r.victim);
       ++st.l1_prefetches;
-      const auto was = arriving.find(line >> kLineShift);  // the PL310 is already bringing it
-      if (was != arriving.end()) {
-        was->second.l1 = true;
+      if (Arriving* was = arriving.find(line >> kLineShift)) {  // the PL310 is already bringing it
+        was->l1 = true;
         continue;
       }
       if (p.l2) {
@@ -659,11 +695,13 @@ struct A9Iss::Impl {
         if (r2.writeback) post_line(r2.victim, true);
         l2_prefetch(line);
         if (r2.hit) {
-          arriving[line >> kLineShift] = Arriving{true, false, cycles + local + p.l2_hit_cycles};
+          forget(line >> kLineShift);
+          arriving.put(line >> kLineShift, Arriving{true, false, cycles + local + p.l2_hit_cycles});
           continue;
         }
       }
       if (!prefetch_read(line, true)) {
+        forget(line >> kLineShift);
         l1.invalidate(line);
         if (p.l2) l2.invalidate(line);
         --st.l1_prefetches;
@@ -673,25 +711,35 @@ struct A9Iss::Impl {
     // Lines no load asked for: forgotten once long past (a line transfer takes far less).
     if (arriving.size() > 1024) {
       const double old = cycles + local - 1e6;
-      for (auto it = arriving.begin(); it != arriving.end();)
-        it = it->second.ready < old ? arriving.erase(it) : std::next(it);
+      arriving.erase_if([old](uint32_t, const Arriving& a) { return a.ready < old; });
     }
   }
   // One load or store to the DDR range.
   void data_access(uint32_t a, bool write) {
-    const uint32_t ln = a >> kLineShift;
-    if (ln == last_line && (last_dirty || !write)) {
+    if ((a >> kLineShift) == last_line && (last_dirty || !write)) {
       ++last_hits;
       return;
     }
+    look_up(a, write);
+  }
+  // An access data_access could not answer from the last line.
+  __attribute__((noinline)) void look_up(uint32_t a, bool write) {
+    const uint32_t ln = a >> kLineShift;
     last_line = ln;
     last_dirty = write;
+    for (const RecentHit& h : recent_hits)
+      if (h.line == ln && (h.dirty || !write)) {  // what the look-up below would do
+        ++last_hits;
+        return;
+      }
     const CacheTags::Access r = l1.access(a, write);
     if (r.hit) {
       if (!arriving.empty()) await(ln, !write);
+      remember(ln, write);
       if (!pf_lines.empty()) l1_prefetches();
       return;
     }
+    evicted(r);
     if (r.writeback) to_l2(r.victim);
     if (!write && p.l1_prefetch) pf.miss(a, pf_lines);
     const uint32_t line = ln << kLineShift;
@@ -719,6 +767,7 @@ struct A9Iss::Impl {
   // the same line beside it).
   void l2_maintenance(uint32_t a, uint32_t pa) {
     last_line = ~0u;
+    for (RecentHit& h : recent_hits) h.line = ~0u;
     const uint32_t line = pa & ~(kLine - 1);
     if (a == kL2cSync) {
       sync();
@@ -1038,56 +1087,64 @@ struct A9Iss::Impl {
   static void on_block(uc_engine* uc, uint64_t addr, uint32_t size, void* u) {
     Impl& s = *static_cast<Impl*>(u);
     if (s.pending) s.resolve_branch(uint32_t(addr));
-    if (s.local >= s.p.quantum_cycles || s.synced) {
-      // SystemC time catches up with the CPU's; a pending interrupt is taken before this
-      // block (the hook runs before it: stopped here, the block has not run).
-      s.sync();
-      s.synced = false;
-      if (!(s.reg(UC_ARM_REG_CPSR) & kCpsrI) && s.highest_pending() >= 0) {
-        s.quantum_stop = true;
-        uc_emu_stop(uc);
-        return;
-      }
+    if ((s.local >= s.quantum || s.synced) && s.catch_up()) {
+      uc_emu_stop(uc);
+      return;
     }
     Recent& rc = s.recent[(addr >> 1) & (s.recent.size() - 1)];
     if (rc.addr != addr) rc.addr = addr, rc.b = &s.blocks[addr];
     Block& b = *rc.b;
-    if (b.size != size || (size && !b.instructions)) {
-      s.count_runs(b);
-      std::vector<uint8_t> code(size);
-      b.size = size;
-      b.instructions = 0;
-      b.cycles = 0;
-      for (unsigned& k : b.by_class) k = 0;
-      if (size && uc_mem_read(uc, addr, code.data(), size) == UC_ERR_OK) {
-        const bool thumb = s.reg(UC_ARM_REG_CPSR) & kCpsrT;
-        if (s.p.block_timing || s.p.branch_prediction) {
-          const IssBlockCost c = iss_block_cost(code.data(), size, uint32_t(addr), thumb, s.cpi);
-          b.instructions = c.instructions;
-          b.cycles = s.p.block_timing ? c.cycles : c.instructions * s.p.cycles_per_instruction;
-          for (int k = 0; k < kA9OpCount; ++k) b.by_class[k] = c.by_class[k];
-          b.exit = s.p.branch_prediction ? c.exit : IssExit::kNone;
-          b.exit_conditional = c.exit_conditional;
-          b.exit_pc = c.exit_pc;
-          b.end = uint32_t(addr) + size;
-        } else {
-          b.instructions = thumb ? 0 : size / 4;
-          if (thumb) {  // 16- or 32-bit encodings
-            for (uint32_t k = 0; k + 1 < size; ++b.instructions) {
-              const uint16_t hw = uint16_t(code[k] | code[k + 1] << 8);
-              k += ((hw >> 11) >= 0x1D) ? 4 : 2;
-            }
-          }
-          b.cycles = b.instructions * s.p.cycles_per_instruction;
-        }
-        ++s.st.blocks_decoded;
-      }
-    }
+    if (b.size != size || (size && !b.instructions)) s.decode(b, addr, size);
     if (b.exit != IssExit::kNone) s.pending = &b;
     s.local += b.cycles;
     s.st.instructions += b.instructions;
     ++s.st.blocks_executed;
     ++b.runs;
+  }
+  // SystemC time catches up with the CPU's; true when a pending interrupt is to be taken before
+  // the block whose hook runs (stopped there, the block has not run).
+  __attribute__((noinline)) bool catch_up() {
+    sync();
+    synced = false;
+    if (!(reg(UC_ARM_REG_CPSR) & kCpsrI) && highest_pending() >= 0) {
+      quantum_stop = true;
+      return true;
+    }
+    return false;
+  }
+  // Decodes and costs the block of `size` bytes at `addr` into `b` (its first run, or its code
+  // changed size).
+  __attribute__((noinline)) void decode(Block& b, uint64_t addr, uint32_t size) {
+    Impl& s = *this;
+    s.count_runs(b);
+    std::vector<uint8_t> code(size);
+    b.size = size;
+    b.instructions = 0;
+    b.cycles = 0;
+    for (unsigned& k : b.by_class) k = 0;
+    if (size && uc_mem_read(uc, addr, code.data(), size) == UC_ERR_OK) {
+      const bool thumb = s.reg(UC_ARM_REG_CPSR) & kCpsrT;
+      if (s.p.block_timing || s.p.branch_prediction) {
+        const IssBlockCost c = iss_block_cost(code.data(), size, uint32_t(addr), thumb, s.cpi);
+        b.instructions = c.instructions;
+        b.cycles = s.p.block_timing ? c.cycles : c.instructions * s.p.cycles_per_instruction;
+        for (int k = 0; k < kA9OpCount; ++k) b.by_class[k] = c.by_class[k];
+        b.exit = s.p.branch_prediction ? c.exit : IssExit::kNone;
+        b.exit_conditional = c.exit_conditional;
+        b.exit_pc = c.exit_pc;
+        b.end = uint32_t(addr) + size;
+      } else {
+        b.instructions = thumb ? 0 : size / 4;
+        if (thumb) {  // 16- or 32-bit encodings
+          for (uint32_t k = 0; k + 1 < size; ++b.instructions) {
+            const uint16_t hw = uint16_t(code[k] | code[k + 1] << 8);
+            k += ((hw >> 11) >= 0x1D) ? 4 : 2;
+          }
+        }
+        b.cycles = b.instructions * s.p.cycles_per_instruction;
+      }
+      ++s.st.blocks_decoded;
+    }
   }
 
   static void on_intr(uc_engine* uc, uint32_t intno, void* u) {
@@ -1120,6 +1177,19 @@ struct A9Iss::Impl {
     static_cast<Impl*>(u)->data_access(uint32_t(addr), type == UC_MEM_WRITE);
   }
 
+  // A store to the DRAM (mapped read-only, open): into the store's bytes. An unaligned one is
+  // offered again byte by byte, each with its own value: the same bytes again. Translated code
+  // of the bytes a store into the program's code changed is dropped (the block that stored
+  // goes on as translated, as a core goes on with what it fetched until an ISB).
+  static bool on_store(uc_engine* uc, uc_mem_type, uint64_t addr, int size, int64_t value, void* u) {
+    Impl& s = *static_cast<Impl*>(u);
+    const uint64_t v = static_cast<uint64_t>(value);
+    if (size < 1 || size > 8 || !s.dram.contains(addr, uint64_t(size))) return false;
+    std::memcpy(s.dram.data() + addr, &v, size_t(size));  // little-endian host and guest
+    if (addr < s.code_hi && addr + uint64_t(size) > s.code_lo)
+      uc_ctl_remove_cache(uc, uint64_t(addr), uint64_t(addr + uint64_t(size)));
+    return true;
+  }
   static bool on_unmapped(uc_engine*, uc_mem_type, uint64_t addr, int, int64_t, void* u) {
     Impl& s = *static_cast<Impl*>(u);
     s.fault = "access to the unmapped address " + hex32(addr) + " (pc " + hex32(s.reg(UC_ARM_REG_PC)) + ")";
@@ -1151,7 +1221,23 @@ struct A9Iss::Impl {
     // The DDR: the store's own bytes (one contiguous host range), so the CPU and the PL
     // masters see the same memory.
     const uint64_t dram_bytes = std::min<uint64_t>(dram.size(), kGp0Base) & ~uint64_t(0xFFF);
-    if (dram_bytes) check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, dram.data()), "DRAM");
+    // Mapped read-only, the stores done by on_store: unicorn then discards each store instead of
+    // looking for translated code to invalidate (notdirty_write, on every store to RAM);
+    // on_store invalidates the translations of what a store into the program's code changed.
+    if (dram_bytes) {
+      check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, dram.data()), "DRAM");
+      check(uc_mem_protect(uc, 0, dram_bytes, UC_PROT_READ | UC_PROT_EXEC), "DRAM stores");
+      uc_hook h;
+      check(uc_hook_add(uc, &h, UC_HOOK_MEM_WRITE_PROT, reinterpret_cast<void*>(on_store), this, 0, dram_bytes - 1),
+            "DRAM store hook");
+      code_lo = img.code_begin, code_hi = img.code_end;
+      if (code_lo >= code_hi)  // no section headers: the loadable segments
+        for (const auto& sg : img.segments) {
+          if (code_lo >= code_hi) code_lo = sg.addr, code_hi = sg.addr;
+          code_lo = std::min(code_lo, sg.addr);
+          code_hi = std::max(code_hi, sg.addr + sg.mem_size);
+        }
+    }
     check(uc_mmio_map(uc, kGp0Base, kGp0Size, gp_rd, this, gp_wr, this), "M_AXI_GP0 window");
     check(uc_mmio_map(uc, kUartBase, kUartSize, ppi_rd<kUartBase>, this, ppi_wr<kUartBase>, this), "UART");
     check(uc_mmio_map(uc, kSlcrBase, kSlcrSize, ppi_rd<kSlcrBase>, this, ppi_wr<kSlcrBase>, this), "SLCR");
@@ -1211,8 +1297,7 @@ const std::vector<std::vector<uint8_t>>& A9Iss::output(unsigned id) const {
 void A9Iss::load() {
   for (const auto& s : impl_->img.segments) {
     impl_->dram.write(s.addr, s.bytes.data(), s.bytes.size());
-    const std::vector<uint8_t> zeros(s.mem_size - s.bytes.size(), 0);
-    impl_->dram.write(s.addr + s.bytes.size(), zeros.data(), zeros.size());
+    impl_->dram.zero(s.addr + s.bytes.size(), s.mem_size - s.bytes.size());
   }
 }
 
