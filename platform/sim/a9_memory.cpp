@@ -37,7 +37,14 @@ CacheTags::Access CacheTags::access(uint32_t addr, bool write) {
   const uint32_t ln = addr >> shift_, set = ln & (sets_ - 1), tag = ln + 1;
   const size_t base = size_t{set} * ways_;
   Access r;
-  int w = find(tag, set);
+  // One pass over the set: the way holding the line, else the lowest invalid way (a tag is
+  // never 0, so the two cannot be the same way).
+  const uint32_t* t = &tag_[base];
+  int w = -1, free_way = -1;
+  for (unsigned k = ways_; k-- > 0;) {
+    w = t[k] == tag ? int(k) : w;
+    free_way = t[k] == 0 ? int(k) : free_way;
+  }
   if (w >= 0) {
     ++hits;
     r.hit = true;
@@ -45,7 +52,7 @@ CacheTags::Access CacheTags::access(uint32_t addr, bool write) {
     return r;
   }
   ++misses;
-  w = find(0, set);  // an invalid way first
+  w = free_way;  // an invalid way first
   if (w < 0) {
     w = next_[set];
     next_[set] = uint8_t((w + 1) % ways_);
