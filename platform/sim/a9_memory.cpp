@@ -101,10 +101,11 @@ A9Prefetcher::A9Prefetcher(const PrefetcherParams& p) : p_(p), s_(p.streams) {
 }
 
 void A9Prefetcher::run_ahead(Stream& s, std::vector<uint32_t>& out) {
-  const int32_t page_lines = int32_t(p_.page / p_.line);
-  auto page = [&](int32_t ln) { return ln >= 0 ? ln / page_lines : -1; };
+  // Line numbers of accesses are never negative and a page's lines are a power of two: two
+  // lines share a page when they agree above its line bits.
+  const int32_t page_lines = int32_t(p_.page >> shift_);
   while ((s.next - s.last) / s.stride <= int32_t(p_.depth)) {
-    if (s.next < 0 || page(s.next) != page(s.last)) {  // the page ends: the stream stops
+    if (s.next < 0 || (s.next ^ s.last) >= page_lines) {  // the page ends: the stream stops
       s.valid = s.active = false;
       return;
     }
