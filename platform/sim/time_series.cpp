@@ -53,6 +53,7 @@ void TimeSeries::record(double t, bool last) {
       m.seen = true;
     }
     g.cells.swap(c);
+    g.hot_lo = g.hot_hi = 0;  // the grid changes: no interval is known
   }
   interval_s_ *= 2;
   next_s_ = (t_.empty() ? 0 : t_.back()) + interval_s_;
@@ -75,9 +76,24 @@ size_t TimeSeries::add_gauge(const std::string& name, double initial, double lim
   return g_.size() - 1;
 }
 
+double TimeSeries::first_time_of(size_t i) const {
+  if (i == 0) return -HUGE_VAL;
+  double x = double(i) * interval_s_;
+  while (x > 0 && interval_of(std::nextafter(x, 0.0)) >= i) x = std::nextafter(x, 0.0);
+  while (interval_of(x) < i) x = std::nextafter(x, HUGE_VAL);
+  return x;
+}
+
 void TimeSeries::gauge(size_t k, double t_s, double v) {
-  const size_t i = static_cast<size_t>(std::max(0.0, std::floor(t_s / interval_s_)));
-  auto& cells = g_[k].cells;
+  Gauge& g = g_[k];
+  size_t i = g.hot;
+  if (!(t_s >= g.hot_lo && t_s < g.hot_hi)) {
+    i = interval_of(t_s);
+    g.hot = i;
+    g.hot_lo = first_time_of(i);
+    g.hot_hi = first_time_of(i + 1);
+  }
+  auto& cells = g.cells;
   if (i >= cells.size()) cells.resize(i + 1);
   Gauge::Cell& c = cells[i];
   c.max = c.seen ? std::max(c.max, v) : v;

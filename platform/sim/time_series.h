@@ -14,6 +14,8 @@
 // time order (clock domains run ahead of each other); they are kept per interval of the same
 // grid and merged when it coarsens.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -50,6 +52,10 @@ class TimeSeries {
       double max = 0, last = 0, last_t = 0;
     };
     std::vector<Cell> cells;  // per interval of the current grid
+    // The interval of the last report and the times that fall in it, [hot_lo, hot_hi): a report
+    // in it needs no division (reports come mostly in time order).
+    size_t hot = 0;
+    double hot_lo = 0, hot_hi = 0;
   };
   const std::vector<Gauge>& gauges() const { return g_; }
   // The highest level of gauge k in every interval of t_end().
@@ -72,6 +78,12 @@ class TimeSeries {
  private:
   void sample(double now_s);
   void record(double t, bool last);
+  // Interval of time t_s on the current grid: floor(t_s / interval), 0 before the start.
+  size_t interval_of(double t_s) const {
+    return static_cast<size_t>(std::max(0.0, std::floor(t_s / interval_s_)));
+  }
+  // The first time that falls in interval i or later (exactly, as interval_of rounds).
+  double first_time_of(size_t i) const;
   static TimeSeries* active_;
   static uint64_t generation_;
   std::vector<Gauge> g_;
