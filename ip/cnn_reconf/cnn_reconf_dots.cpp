@@ -3,6 +3,8 @@
 
 #include <cstring>
 
+#include "platform/sim/simd_clones.h"
+
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #include <immintrin.h>
 #endif
@@ -13,12 +15,7 @@ namespace {
 // The portable kernel, written so that the compiler vectorises it (multiply-add of int16 pairs);
 // on x86-64 GCC also cloned for x86-64-v3 and -v4 (the binary stays portable). len is a multiple
 // of 16: no scalar tail.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define ZVP_CE_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define ZVP_CE_CLONES
-#endif
-ZVP_CE_CLONES void ce_dots_padded_generic(const int16_t* win, const int16_t* coef, size_t stride, size_t len,
+ZVP_SIMD_CLONES void ce_dots_padded_generic(const int16_t* win, const int16_t* coef, size_t stride, size_t len,
                                           unsigned tn, int32_t* out) {
   if (len % 16 != 0) __builtin_unreachable();
   for (unsigned n = 0; n < tn; ++n) {
