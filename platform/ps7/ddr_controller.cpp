@@ -211,7 +211,7 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
   sc_time now = sc_core::sc_time_stamp();
   Req r{&p, now + d, pt, static_cast<unsigned>(src)};
   const sc_time dram_free = ft_.ps(dram_free_ps_);
-  if (d == SC_ZERO_TIME && queues_empty() && dram_free <= now && port_free_[pt] <= now) {
+  if (d == SC_ZERO_TIME && serves_at_once(pt, now)) {
     d = serve(r, now);  // bus idle: decided at once, early completion on the return path
     ph = tlm::BEGIN_RESP;
     return tlm::TLM_COMPLETED;
@@ -337,7 +337,7 @@ bool DdrController::ahead_request(unsigned src, tlm::tlm_generic_payload& p, con
   // What nb_fw() does with a request sent at `at` with no delay.
   const unsigned pt = port_of(src);
   Req r{&p, at, pt, src};
-  if (queues_empty() && ft_.ps(dram_free_ps_) <= at && port_free_[pt] <= at) {
+  if (serves_at_once(pt, at)) {
     d = at - sc_core::sc_time_stamp() + serve(r, at);
     return true;
   }

@@ -139,6 +139,11 @@ class DdrController final : public sc_core::sc_module,
   sc_core::sc_time serve(const Req& r, const sc_core::sc_time& now);
   void respond(tlm::tlm_generic_payload* p, unsigned src, sc_core::sc_time delay);
   bool queues_empty() const;
+  // Nothing queued, the data bus and port pt free at t: a request of pt arriving then is decided
+  // at once.
+  bool serves_at_once(unsigned pt, const sc_core::sc_time& t) const {
+    return queues_empty() && ft_.ps(dram_free_ps_) <= t && port_free_[pt] <= t;
+  }
 
   DdrParams p_;
   SparseMemory mem_;
