@@ -383,6 +383,7 @@ void System::elaborate(Config& c) {
     if (ms.size() == 1) {
       ms[0].first->block->master(ms[0].second).bind(target);
       ms[0].first->block->set_lookahead(ms[0].second, ps_->lookahead(p));
+      ms[0].first->block->set_ps_port(ms[0].second, p < 4 ? ps_->s_axi_hp[p] : ps_->s_axi_acp);
       continue;
     }
     merges_.push_back(std::make_unique<AxiMerge>((kPorts[p] + "_merge").c_str(), period));

@@ -139,6 +139,8 @@ class IpBlock {
   }
   // Bounds the sync horizon of a master's completions (see TlmMasterPort::set_lookahead).
   virtual void set_lookahead(const std::string& /*master*/, sc_core::sc_time /*t*/) {}
+  // The PS slave port a master is bound to when it is the port's only master.
+  virtual void set_ps_port(const std::string& /*master*/, AxiSlavePort& /*port*/) {}
   virtual RegTarget* slave() { return nullptr; }
   // Called once with every connected interrupt output (declared name -> IRQ_F2P line).
   virtual void connect_irqs(const std::map<std::string, sc_core::sc_signal<bool>*>& /*lines*/) {}

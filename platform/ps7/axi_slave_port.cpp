@@ -1,5 +1,6 @@
 #include "axi_slave_port.h"
 
+#include "platform/ps7/ddr_controller.h"
 #include "platform/sim/timeline.h"
 #include "platform/sc/vcd_writer.h"
 
@@ -73,6 +74,17 @@ bool AxiSlavePort::fits(bool write, unsigned beats) const {
   return rd_out_ < p_.rd_accept && rd_fifo_used_ + beats <= p_.rd_fifo_beats;
 }
 
+// What axi_of() reads, without the copy: the payload's extension, or `d` made a single beat of
+// the payload's length.
+static const AxiExt& ext_of(const tlm::tlm_generic_payload& p, AxiExt& d) {
+  AxiExt* e = nullptr;
+  p.get_extension(e);
+  if (e) return *e;
+  d.beats = 1;
+  d.beat_bytes = static_cast<uint16_t>(p.get_data_length());
+  return d;
+}
+
 static std::string hex(uint64_t v) {
   char b[24];
   std::snprintf(b, sizeof b, "0x%08llx", static_cast<unsigned long long>(v));
@@ -83,8 +95,16 @@ tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_pha
                                        sc_time& d) {
   if (ph != tlm::BEGIN_REQ) return tlm::TLM_COMPLETED;
   const sc_time ts = sc_core::sc_time_stamp();
-  sc_time now = ts + d;
-  AxiExt a = axi_of(p);
+  sc_time up;
+  if (!request(p, ts + d, ts, up)) return tlm::TLM_ACCEPTED;
+  d = up - ts;  // relative to the caller's time
+  ph = tlm::BEGIN_RESP;
+  return tlm::TLM_COMPLETED;
+}
+
+bool AxiSlavePort::request(tlm::tlm_generic_payload& p, const sc_time& now, const sc_time& ts, sc_time& up) {
+  AxiExt d;
+  const AxiExt& a = ext_of(p, d);
   const uint64_t addr = p.get_address();
   const uint32_t len = p.get_data_length();
   const char* err = axi_burst_error(addr, len, a, p_.max_beats, p_.data_bits / 8);
@@ -97,39 +117,47 @@ tlm::tlm_sync_enum AxiSlavePort::nb_fw(tlm::tlm_generic_payload& p, tlm::tlm_pha
                       std::to_string(a.beats) + ": " +
                       (err ? err : "address outside the port's window (DECERR)");
     SC_REPORT_ERROR("zvp/axi_port", msg.c_str());
-    d += period_ * double(p_.latency_cycles + p_.resp_latency_cycles);
-    ph = tlm::BEGIN_RESP;
-    return tlm::TLM_COMPLETED;
+    up = now + period_ * double(p_.latency_cycles + p_.resp_latency_cycles);
+    return true;
   }
   set_issued(&p, now);
   const bool w = p.is_write();
   apply_releases(ts);
   if (wave_) wave_->request(w, now, addr, a.beats, a.id);
-  if ((w ? pend_wr_ : pend_rd_).empty() && fits(w, a.beats)) {
-    sc_time up;
-    if (forward(p, now, up)) {
-      d = up - ts;  // relative to the caller's time
-      ph = tlm::BEGIN_RESP;
-      return tlm::TLM_COMPLETED;
-    }
-    return tlm::TLM_ACCEPTED;
-  }
+  if ((w ? pend_wr_ : pend_rd_).empty() && fits(w, a.beats)) return forward(p, a.beats, now, ts, up);
   (w ? pend_wr_ : pend_rd_).push_back(Pending{&p, now});
   if (!releases_.empty()) release_ev_.notify(releases_.front().at - ts);
-  return tlm::TLM_ACCEPTED;
+  return false;
 }
 
-bool AxiSlavePort::forward(tlm::tlm_generic_payload& p, sc_time arrival, sc_time& up) {
-  AxiExt a = axi_of(p);
+bool AxiSlavePort::ahead_ok() const {
+  return ddr_ && !tracing_ && !wave_ && !VcdWriter::active() && blocking_.empty() && pend_rd_.empty() &&
+         pend_wr_.empty() && p_.latency_cycles > 0;
+}
+
+bool AxiSlavePort::ahead_accepts(const sc_time& at, unsigned beats) {
+  apply_releases(at);
+  return fits(false, beats) && fits(true, beats);
+}
+
+bool AxiSlavePort::ahead_request(tlm::tlm_generic_payload& p, const sc_time& at, sc_time& up) {
+  ahead_ = true;
+  const bool done = request(p, at, at, up);
+  ahead_ = false;
+  return done;
+}
+
+bool AxiSlavePort::forward(tlm::tlm_generic_payload& p, unsigned beats, sc_time arrival, const sc_time& ts,
+                           sc_time& up) {
   const bool w = p.is_write();
-  sc_time now = sc_core::sc_time_stamp();
+  const sc_time& now = ts;
   sc_time delay;
   if (w) {
     ++wr_out_;
-    wr_fifo_used_ += a.beats;
+    wr_fifo_used_ += beats;
     // The PL moves the write beats into the FIFO at one beat per port clock.
     sc_time start = std::max(arrival, wr_chan_free_);
-    wr_chan_free_ = start + period_ * double(a.beats);
+    wr_chan_free_ = start + period_ * double(beats);
     delay = wr_chan_free_ - now + period_ * double(p_.latency_cycles);
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) {
       v.accepted(true, arrival);
@@ -138,28 +166,32 @@ bool AxiSlavePort::forward(tlm::tlm_generic_payload& p, sc_time arrival, sc_time
   } else {
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) { v.accepted(false, arrival); });
     ++rd_out_;
-    rd_fifo_used_ += a.beats;
+    rd_fifo_used_ += beats;
     delay = arrival - now + period_ * double(p_.latency_cycles);
+  }
+  if (ahead_) {
+    ddr_->ahead_queue(ddr_src_, p, now + delay);  // a latency > 0: never decided on arrival
+    return false;
   }
   tlm::tlm_phase ph = tlm::BEGIN_REQ;
   if (m_ddr->nb_transport_fw(p, ph, delay) == tlm::TLM_COMPLETED) {
-    up = on_ddr_done(p, delay);
+    up = on_ddr_done(p, now + delay, now);
     return true;
   }
   return false;
 }
 
-sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, sc_time ddr_delay) {
-  AxiExt a = axi_of(p);
-  sc_time now = sc_core::sc_time_stamp();
+sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, const sc_time& ddr_done, const sc_time& now) {
+  AxiExt d;
+  const AxiExt& a = ext_of(p, d);
   sc_time done_at;
   if (p.is_write()) {
-    done_at = now + ddr_delay + period_ * double(p_.resp_latency_cycles);
-    schedule_release(now + ddr_delay, true, a.beats);
+    done_at = ddr_done + period_ * double(p_.resp_latency_cycles);
+    schedule_release(ddr_done, true, a.beats);
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) { v.response(done_at); });
   } else {
     // Read beats leave the FIFO toward the PL at one per port clock.
-    sc_time start = std::max(now + ddr_delay, rd_chan_free_);
+    sc_time start = std::max(ddr_done, rd_chan_free_);
     rd_chan_free_ = start + period_ * double(a.beats);
     done_at = rd_chan_free_ + period_ * double(p_.resp_latency_cycles);
     schedule_release(rd_chan_free_, false, a.beats);
@@ -205,8 +237,9 @@ sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, sc_time ddr_delay
 tlm::tlm_sync_enum AxiSlavePort::nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph,
                                        sc_time& d) {
   if (ph != tlm::BEGIN_RESP) return tlm::TLM_ACCEPTED;
-  sc_time done_at = on_ddr_done(p, d);
-  respond(p, done_at - sc_core::sc_time_stamp());
+  const sc_time now = sc_core::sc_time_stamp();
+  sc_time done_at = on_ddr_done(p, now + d, now);
+  respond(p, done_at - now);
   return tlm::TLM_COMPLETED;
 }
 
@@ -270,7 +303,7 @@ void AxiSlavePort::release_proc() {
         if (e) e->wait_time += start - pd.arrival;
       }
       sc_time up;
-      if (forward(*pd.p, start, up)) respond(*pd.p, up - now);
+      if (forward(*pd.p, axi_of(*pd.p).beats, start, now, up)) respond(*pd.p, up - now);
     }
   }
   if (!releases_.empty() && release_wake_needed()) release_ev_.notify(releases_.front().at - now);

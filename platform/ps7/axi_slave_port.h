@@ -23,6 +23,7 @@ namespace zvp {
 
 class AxiWave;
 class Config;
+class DdrController;
 class StatsRegistry;
 
 struct SlavePortParams {
@@ -71,6 +72,32 @@ class AxiSlavePort final : public sc_core::sc_module {
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
   void trace(sc_core::sc_trace_file* tf);
 
+  // The DDR controller behind m_ddr and this port's source there (ZynqPs sets them): a master
+  // alone on this port may then run ahead of the kernel through it (TrafficGen).
+  void set_ddr(DdrController* ddr, unsigned src) {
+    ddr_ = ddr;
+    ddr_src_ = src;
+  }
+  DdrController* ddr() const { return ddr_; }
+  unsigned ddr_source() const { return ddr_src_; }
+  // Ahead of the kernel (the caller knows that nothing else reaches this port or the controller
+  // before the times it passes): possible while no waveform records the port, no blocking
+  // caller waits, no burst waits for acceptance and the request path has a latency (a request
+  // reaches the controller after it was sent).
+  bool ahead_ok() const;
+  // Whether a burst of `beats` sent at `at` would be accepted at once in either direction.
+  bool ahead_accepts(const sc_core::sc_time& at, unsigned beats);
+  // nb_fw() of a burst sent at `at` with no delay, the kernel's time taken as `at`: accepted and
+  // queued at the controller (DdrController::ahead_queue), or answered at once with an error
+  // (true, `up` the absolute time of the response).
+  bool ahead_request(tlm::tlm_generic_payload& p, const sc_core::sc_time& at, sc_core::sc_time& up);
+  // The controller's response to p at the absolute time `ddr_done`, decided at `at`: returns the
+  // absolute time of the response toward the PL.
+  sc_core::sc_time ahead_done(tlm::tlm_generic_payload& p, const sc_core::sc_time& ddr_done,
+                              const sc_core::sc_time& at) {
+    return on_ddr_done(p, ddr_done, at);
+  }
+
  private:
   static constexpr size_t kLatBins = 4096;  // port clocks; the tail in the last bin
   std::vector<uint32_t> lat_hist_;
@@ -93,10 +120,18 @@ class AxiSlavePort final : public sc_core::sc_module {
   void b_transport(tlm::tlm_generic_payload& p, sc_core::sc_time& d);
   tlm::tlm_sync_enum nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
   bool fits(bool write, unsigned beats) const;
-  // Sends an accepted burst downstream; returns true with `up` set if it completed at once.
-  bool forward(tlm::tlm_generic_payload& p, sc_core::sc_time arrival, sc_core::sc_time& up);
-  // Turns the controller's response delay into this port's delay toward the PL.
-  sc_core::sc_time on_ddr_done(tlm::tlm_generic_payload& p, sc_core::sc_time ddr_delay);
+  // A burst arriving at `now` (>= ts, the time it is taken at): true with `up` (absolute) if it
+  // was answered at once.
+  bool request(tlm::tlm_generic_payload& p, const sc_core::sc_time& now, const sc_core::sc_time& ts,
+               sc_core::sc_time& up);
+  // Sends an accepted burst downstream at ts; returns true with `up` (absolute) if it completed
+  // at once. With ahead_ the controller queues it without a process (ahead_request).
+  bool forward(tlm::tlm_generic_payload& p, unsigned beats, sc_core::sc_time arrival, const sc_core::sc_time& ts,
+               sc_core::sc_time& up);
+  // Turns the controller's response at `ddr_done` (absolute), taken at `now`, into this port's
+  // response time toward the PL (absolute).
+  sc_core::sc_time on_ddr_done(tlm::tlm_generic_payload& p, const sc_core::sc_time& ddr_done,
+                               const sc_core::sc_time& now);
   void respond(tlm::tlm_generic_payload& p, sc_core::sc_time delay);
   void release_proc();
   void apply_releases(sc_core::sc_time now);
@@ -104,6 +139,9 @@ class AxiSlavePort final : public sc_core::sc_module {
   void schedule_release(sc_core::sc_time at, bool write, unsigned beats);
 
   SlavePortParams p_;
+  DdrController* ddr_ = nullptr;
+  unsigned ddr_src_ = 0;
+  bool ahead_ = false;  // in ahead_request()
   sc_core::sc_time period_;
   FastTime ft_;
   unsigned rd_out_ = 0, wr_out_ = 0, rd_fifo_used_ = 0, wr_fifo_used_ = 0;

@@ -156,6 +156,7 @@ DdrController::DdrController(sc_core::sc_module_name name, const DdrParams& p)
     : sc_module(name), s_axi("s_axi", kSources), p_(p), mem_(p.size_bytes) {
   period_ps_ = 1e6 / p_.clock_mhz;
   period_ = sc_time(period_ps_, SC_PS);
+  never_ = sc_core::sc_max_time();
   period_units_ = period_ps_ * 1e-12 / sc_core::sc_get_time_resolution().to_seconds();
   port_ps_per_byte_ = 1e6 / (p_.port_clock_mhz * p_.port_bits / 8.0);
   pipe_time_ = sc_time(p_.pipeline_cycles * period_ps_, SC_PS);
@@ -216,18 +217,26 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
     ph = tlm::BEGIN_RESP;
     return tlm::TLM_COMPLETED;
   }
-  auto& q = q_[pt];
-  auto it = q.end();
-  while (it != q.begin() && (it - 1)->arrival > r.arrival) --it;  // keep arrival order
-  const bool head = it == q.begin();
-  q.insert(it, r);
   // A queued request has a wake-up pending for it already: only a new head needs one (the
   // earliest notification wins).
-  if (head) {
+  if (enqueue(r)) {
     const sc_time next = std::max({r.arrival, port_free_[pt], dram_free});
     wake_.notify(next > now ? next - now : SC_ZERO_TIME);
   }
   return tlm::TLM_ACCEPTED;
+}
+
+bool DdrController::enqueue(const Req& r) {
+  auto& q = q_[r.port];
+  if (q.empty() || q.back().arrival <= r.arrival) {  // the usual case: it arrives last
+    q.push_back(r);
+    return q.size() == 1;
+  }
+  auto it = q.end();
+  while (it != q.begin() && (it - 1)->arrival > r.arrival) --it;  // keep arrival order
+  const bool head = it == q.begin();
+  q.insert(it, r);
+  return head;
 }
 
 void DdrController::b_transport(int src, tlm::tlm_generic_payload& p, sc_time& d) {
@@ -275,11 +284,9 @@ void DdrController::wake_arbiter(const sc_time& now) {
   wake_.notify(next > now ? next - now : SC_ZERO_TIME);
 }
 
-void DdrController::arbitrate() {
-  sc_time now = sc_core::sc_time_stamp();
-  const sc_time dram_free = ft_.ps(dram_free_ps_);
+int DdrController::pick(const sc_time& now) const {
   int pick = -1;
-  if (dram_free <= now)
+  if (ft_.ps(dram_free_ps_) <= now)
     for (unsigned k = 0; k < kPorts; ++k) {
       unsigned i = (rr_ + k) % kPorts;
       if (q_[i].empty()) continue;
@@ -287,24 +294,33 @@ void DdrController::arbitrate() {
       if (ready <= now && (pick < 0 || (p_.priority_arbitration && p_.priority[i] > p_.priority[pick])))
         pick = int(i);
     }
-  if (pick >= 0) {
-    Req r = q_[pick].front();
-    q_[pick].pop_front();
-    rr_ = (static_cast<unsigned>(pick) + 1) % kPorts;
-    sc_time delay = serve(r, now);
-    respond(r.p, r.src, delay);
+  return pick;
+}
+
+DdrController::Served DdrController::take(unsigned i, const sc_time& at) {
+  Req r = q_[i].front();
+  q_[i].pop_front();
+  rr_ = (i + 1) % kPorts;
+  return Served{r.p, r.src, at + serve(r, at)};
+}
+
+void DdrController::arbitrate() {
+  sc_time now = sc_core::sc_time_stamp();
+  const int i = pick(now);
+  if (i >= 0) {
+    const Served s = take(static_cast<unsigned>(i), now);
+    respond(s.p, s.src, s.done - now);
   }
   wake_arbiter(now);
 }
 
 // ---- One source ahead of the kernel (the CPU's cost-model line stream) ---------------------
 
-bool DdrController::ahead_begin(unsigned src) {
+bool DdrController::ahead_begin(unsigned srcs) {
   if (p_.device || tracing_ || Timeline::active() || !blocking_.empty()) return false;
-  const unsigned pt = port_of(src);
   for (unsigned i = 0; i < kPorts; ++i)
     for (const Req& r : q_[i])
-      if (i != pt || r.src != src) return false;
+      if (!(srcs >> r.src & 1)) return false;
   wake_.cancel();  // ahead_end() sets it again
   return true;
 }
@@ -312,24 +328,30 @@ bool DdrController::ahead_begin(unsigned src) {
 void DdrController::ahead_end() { wake_arbiter(sc_core::sc_time_stamp()); }
 
 sc_time DdrController::ahead_next_serve() const {
-  for (unsigned i = 0; i < kPorts; ++i)
-    if (!q_[i].empty())
-      return std::max({q_[i].front().arrival, port_free_[i], ft_.ps(dram_free_ps_)});
-  return sc_core::sc_max_time();
+  // The time wake_arbiter() wakes the arbiter at.
+  bool have = false;
+  sc_time next = never_;
+  for (unsigned i = 0; i < kPorts; ++i) {
+    if (q_[i].empty()) continue;
+    const sc_time ready = std::max(q_[i].front().arrival, port_free_[i]);
+    if (!have || ready < next) next = ready, have = true;
+  }
+  return have ? std::max(next, ft_.ps(dram_free_ps_)) : next;
+}
+
+DdrController::Served DdrController::ahead_take() {
+  // What arbitrate() does at ahead_next_serve().
+  const sc_time at = ahead_next_serve();
+  return take(static_cast<unsigned>(pick(at)), at);
 }
 
 void DdrController::ahead_serve() {
-  // What arbitrate() does at ahead_next_serve(): the only queue is that of the one source.
-  const sc_time at = ahead_next_serve();
-  for (unsigned i = 0; i < kPorts; ++i) {
-    if (q_[i].empty()) continue;
-    Req r = q_[i].front();
-    q_[i].pop_front();
-    rr_ = (i + 1) % kPorts;
-    const sc_time delay = serve(r, at);
-    respond(r.p, r.src, at - sc_core::sc_time_stamp() + delay);
-    return;
-  }
+  const Served s = ahead_take();
+  respond(s.p, s.src, s.done - sc_core::sc_time_stamp());
+}
+
+void DdrController::ahead_queue(unsigned src, tlm::tlm_generic_payload& p, const sc_time& arrival) {
+  enqueue(Req{&p, arrival, port_of(src), src});
 }
 
 bool DdrController::ahead_request(unsigned src, tlm::tlm_generic_payload& p, const sc_time& at,
@@ -386,9 +408,9 @@ sc_time DdrController::serve(const Req& r, const sc_time& now) {
   next_addr_[r.src] = addr + len;
   double eff = write ? (seq ? p_.eff_seq_write : p_.eff_rand_write)
                      : (seq ? p_.eff_seq_read : p_.eff_rand_read);
-  // A burst occupies the data bus for its full beats even when strobes mask some bytes.
-  AxiExt a = axi_of(p);
-  uint64_t bus_bytes = std::max<uint64_t>(len, uint64_t(a.beats) * a.beat_bytes);
+  // A burst occupies the data bus for its full beats even when strobes mask some bytes (a
+  // payload without the extension is one beat of its length, as axi_of() says).
+  uint64_t bus_bytes = std::max<uint64_t>(len, ext ? uint64_t(ext->beats) * ext->beat_bytes : len);
   double service_ps = bus_bytes * 1e12 / (p_.peak_bytes_per_s() * eff);
   double start_ps = std::max(dram_free_ps_, now_ps);
   if (write != last_write_ && (st.read_bursts + st.write_bursts + turnarounds_) > 0) {

@@ -88,24 +88,36 @@ class DdrController final : public sc_core::sc_module,
   // The device model's scheduler (nullptr with ddr.model = efficiency).
   const DdrScheduler* scheduler() const { return sched_.get(); }
 
-  // One source ahead of the kernel: while the caller knows that nothing else reaches the
-  // controller, the requests of source `src` are taken and served at the times nb_fw() and the
-  // arbiter would take and serve them, without a process running (the responses still go back
-  // through the socket, their delay counted from the kernel's time). ahead_begin() says whether
-  // that is possible now (efficiency model, no waveform or timeline, nothing queued of another
-  // source, no blocking caller) and then takes the arbiter's wake-up off the kernel's pending
-  // activity; ahead_end() gives it back at the time the arbiter next has work.
-  bool ahead_begin(unsigned src);
+  // Sources ahead of the kernel: while the caller knows that nothing else reaches the
+  // controller, the requests of the sources in `srcs` (bit s for source s) are taken and served
+  // at the times nb_fw() and the arbiter would take and serve them, without a process running.
+  // ahead_begin() says whether that is possible now (efficiency model, no waveform or timeline,
+  // nothing queued of another source, no blocking caller) and then takes the arbiter's wake-up
+  // off the kernel's pending activity; ahead_end() gives it back at the time the arbiter next
+  // has work.
+  bool ahead_begin(unsigned srcs);
   void ahead_end();
   // When the arbiter next serves a queued request (sc_max_time() if none is queued).
   sc_core::sc_time ahead_next_serve() const;
-  // Serves that request at that time.
+  // The request the arbiter serves then, served: its payload, source and the (absolute) time
+  // of its response at the controller's port.
+  struct Served {
+    tlm::tlm_generic_payload* p;
+    unsigned src;
+    sc_core::sc_time done;
+  };
+  Served ahead_take();
+  // ahead_take() with the response sent back through the socket, its delay counted from the
+  // kernel's time.
   void ahead_serve();
-  // A request of `src` sent at `at` (not before the last one, and with every queued request
-  // served before `at` served): true with `d` (from the kernel's time) if it was served at
-  // once, as nb_fw() returns TLM_COMPLETED; else it is queued.
+  // A request of `src` sent at `at` with no delay (not before the last one, and with every
+  // queued request served before `at` served): true with `d` (from the kernel's time) if it was
+  // served at once, as nb_fw() returns TLM_COMPLETED; else it is queued.
   bool ahead_request(unsigned src, tlm::tlm_generic_payload& p, const sc_core::sc_time& at,
                      sc_core::sc_time& d);
+  // A request of `src` sent before it arrives at `arrival` (a path latency in front of the
+  // controller): queued in arrival order, as nb_fw() queues it.
+  void ahead_queue(unsigned src, tlm::tlm_generic_payload& p, const sc_core::sc_time& arrival);
 
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
   void trace(sc_core::sc_trace_file* tf);
@@ -134,6 +146,12 @@ class DdrController final : public sc_core::sc_module,
                            sc_core::sc_time& d);
   void b_transport(int src, tlm::tlm_generic_payload& p, sc_core::sc_time& d);
   void arbitrate();
+  // The port whose queue head the arbiter serves at `now` (-1: none may be served then).
+  int pick(const sc_core::sc_time& now) const;
+  // Serves the head of port i's queue at `at`.
+  Served take(unsigned i, const sc_core::sc_time& at);
+  // Queues r in arrival order; true if it is the head of its port's queue.
+  bool enqueue(const Req& r);
   void wake_arbiter(const sc_core::sc_time& now);  // at the next time a burst can be served
   // Serves r at `now`; returns the delay from then to its response at this controller's port.
   sc_core::sc_time serve(const Req& r, const sc_core::sc_time& now);
@@ -148,6 +166,7 @@ class DdrController final : public sc_core::sc_module,
   DdrParams p_;
   SparseMemory mem_;
   sc_core::sc_time period_;
+  sc_core::sc_time never_;  // sc_max_time()
   double period_ps_;
   FastTime ft_;
   sc_core::sc_time pipe_time_;  // pipeline_cycles, the device model's path outside the DRAM

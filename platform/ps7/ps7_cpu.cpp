@@ -522,7 +522,7 @@ bool Ps7Cpu::stream_step(StreamLines& l, const sc_time& at, bool ahead) {
 bool Ps7Cpu::stream_ahead(StreamLines& l) {
   for (const PostedLine& x : l2_lines_)
     if (x.busy) return false;
-  if (!ddr_->ahead_begin(DdrController::kCpu)) return false;
+  if (!ddr_->ahead_begin(1u << DdrController::kCpu)) return false;
   stream_ev_.cancel();
   const sc_time now = sc_core::sc_time_stamp();
   sc_time until = now;

@@ -74,8 +74,12 @@ ZynqPs::ZynqPs(sc_core::sc_module_name name, const ZynqParams& p)
     if (write) ddr.memory().write(a, d, n);
     else ddr.memory().read(a, d, n);
   });
-  for (unsigned i = 0; i < 4; ++i) s_axi_hp[i].m_ddr.bind(ddr.s_axi[DdrController::kHp0 + i]);
+  for (unsigned i = 0; i < 4; ++i) {
+    s_axi_hp[i].m_ddr.bind(ddr.s_axi[DdrController::kHp0 + i]);
+    s_axi_hp[i].set_ddr(&ddr, DdrController::kHp0 + i);
+  }
   s_axi_acp.m_ddr.bind(ddr.s_axi[DdrController::kAcp]);
+  s_axi_acp.set_ddr(&ddr, DdrController::kAcp);
 }
 
 sc_core::sc_time ZynqPs::min_latency(unsigned port, unsigned bytes) const {

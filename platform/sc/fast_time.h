@@ -15,7 +15,8 @@ class FastTime {
  public:
   FastTime()
       : res_fs_(static_cast<double>(std::llround(sc_core::sc_get_time_resolution().to_seconds() * 1e15))),
-        ps_scale_(1e3 / res_fs_) {}
+        ps_scale_(1e3 / res_fs_),
+        unit_(sc_core::sc_time::from_value(1)) {}
 
   // sc_core::sc_time(v, sc_core::SC_PS)
   sc_core::sc_time ps(double v) const {
@@ -23,7 +24,13 @@ class FastTime {
     double scaled = v * ps_scale_;
     separate_rounding(scaled);  // the kernel rounds the product, then the sum
     const double tmp = scaled + 0.5;
-    return sc_core::sc_time::from_value(static_cast<uint64_t>(static_cast<int64_t>(tmp)));
+    return value(static_cast<uint64_t>(static_cast<int64_t>(tmp)));
+  }
+  // sc_core::sc_time::from_value(v): the kernel's product of a time and a double is inline, and
+  // one resolution unit times a whole number below 2^52 is that number exactly.
+  sc_core::sc_time value(uint64_t v) const {
+    if (v < (uint64_t(1) << 52)) return unit_ * static_cast<double>(v);
+    return sc_core::sc_time::from_value(v);
   }
   // t.to_seconds()
   double seconds(const sc_core::sc_time& t) const {
@@ -45,6 +52,7 @@ class FastTime {
 
   double res_fs_;    // time resolution in femtoseconds
   double ps_scale_;  // resolution units per picosecond
+  sc_core::sc_time unit_;  // one resolution unit
 };
 
 }  // namespace zvp

@@ -2,7 +2,14 @@
 // mix, a burst length, a number of outstanding transactions and an optional rate limit. It
 // issues at most one address per cycle of its clock and keeps up to `outstanding` bursts in
 // flight, so its demand is min(rate, what the port and the DDR give it).
+//
+// The masters alone on PS slave ports of one DDR controller (set_ps_port) run ahead of the
+// kernel together (`ahead`, on by default): while no other process acts, one of their threads
+// takes every master's activations and the controller's arbiter decisions in time order, at the
+// times the processes would take them, with no SystemC event per burst.
 #pragma once
+#include <array>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -16,6 +23,7 @@
 
 namespace zvp {
 
+class AxiSlavePort;
 class Config;
 class StatsRegistry;
 
@@ -32,6 +40,7 @@ struct TrafficParams {
   uint64_t region_bytes = 16 << 20;
   uint64_t total_bytes = 64 << 20;
   uint32_t seed = 1;
+  bool ahead = true;  // runs ahead of the kernel with the other masters of its DDR controller
 
   void read(Config& cfg, const std::string& section, bool default_enable);
 };
@@ -56,7 +65,13 @@ class TrafficGen final : public sc_core::sc_module {
 
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 
+  // The PS slave port m_axi is bound to when this master is its only one: the masters of one
+  // DDR controller given their ports run ahead of the kernel together.
+  void set_ps_port(AxiSlavePort& port);
+  uint64_t activations_ahead = 0;  // activations taken ahead of the kernel (not a report metric)
+
  private:
+  struct Group;
   struct Slot {
     tlm::tlm_generic_payload p;
     AxiExt* ext;
@@ -65,10 +80,19 @@ class TrafficGen final : public sc_core::sc_module {
     bool busy = false;
   };
   void run();
+  // One activation of the run thread at `now` (the body of its loop between two waits): retires
+  // the bursts done by now, issues one if it may, and sets when it next runs (have_wake_,
+  // wake_at_). True when the master is done.
+  bool activate(const sc_core::sc_time& now);
+  void issue(const sc_core::sc_time& now);
+  // Whether the activation at `at` ends the run (every burst issued and done by then).
+  bool finishes_at(const sc_core::sc_time& at) const;
+  Slot* slot_of(const tlm::tlm_generic_payload* p);
   tlm::tlm_sync_enum nb_bw(tlm::tlm_generic_payload& p, tlm::tlm_phase& ph, sc_core::sc_time& d);
-  void complete_at(Slot* s, sc_core::sc_time at);
+  // Slot s completes at `at`, announced at `now`.
+  void complete_at(Slot* s, const sc_core::sc_time& at, const sc_core::sc_time& now);
   uint64_t ps_between(sc_core::sc_time from, sc_core::sc_time to) const;
-  void retire(Slot* s);
+  void retire(Slot* s, const sc_core::sc_time& now);
 
   TrafficParams p_;
   int master_;
@@ -77,6 +101,12 @@ class TrafficGen final : public sc_core::sc_module {
   sc_core::sc_event wake_ev_, done_ev_;  // wake_ev_: the run thread's only wake-up
   bool waiting_ = false, wait_blocked_ = false;  // the thread sleeps (with all slots in flight)
   sc_core::sc_time wait_from_;                   // since
+  bool started_ = false, have_wake_ = false;     // have_wake_: it runs next at wake_at_
+  sc_core::sc_time wake_at_, next_issue_, step_;  // step_: from one issue to the next at least
+  uint64_t burst_ = 0, region_bursts_ = 0;
+  bool random_ = false, mixed_ = false;
+  AxiSlavePort* port_ = nullptr;
+  std::shared_ptr<Group> group_;
   uint64_t bytes_ = 0, issued_bytes_ = 0;
   uint64_t seq_addr_ = 0;
   unsigned in_flight_ = 0;

@@ -38,6 +38,7 @@ class TrafficGenBlock final : public IpBlock {
   double time_bound_ms() const override { return bound_ms_; }
   void build(IpBuild& b) override { tg_ = std::make_unique<TrafficGen>(b.instance.c_str(), p_, b.master_id); }
   InitiatorSocket& master(const std::string&) override { return tg_->m_axi; }
+  void set_ps_port(const std::string&, AxiSlavePort& port) override { tg_->set_ps_port(port); }
   void register_stats(StatsRegistry& reg, const std::string& prefix) const override {
     if (p_.enable) tg_->register_stats(reg, prefix);
   }

@@ -31,5 +31,8 @@ TEST(FastTime, EqualsTheKernelsConversions) {
     ++checked;
   }
   EXPECT_EQ(ft.ps(0), sc_core::SC_ZERO_TIME);
+  for (uint64_t v : {uint64_t(0), uint64_t(1), uint64_t(12345678901234), (uint64_t(1) << 52) - 1, uint64_t(1) << 52,
+                     (uint64_t(1) << 53) + 1, ~uint64_t(0)})
+    EXPECT_EQ(ft.value(v), sc_time::from_value(v)) << v;
   EXPECT_EQ(checked, 2000000);
 }

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -161,4 +162,73 @@ TEST(Vcd, WrittenParsableAndTimingUnchanged) {
     EXPECT_EQ(m(plain, k), m(traced, k)) << k;
   }
   EXPECT_EQ(m(plain, "ports.ddr.busy_cycles"), m(traced, "ports.ddr.busy_cycles"));
+}
+
+// The masters of the DDR controller ahead of the kernel (tg.*.ahead, on by default) against the
+// same runs with every master in its own process: seeded random designs (which ports have a
+// master, patterns, read/write mixes, bursts, outstanding bursts, rate limits, port clocks,
+// acceptance, path latencies, the controller's arbitration, turnaround and latency). Every
+// metric of the report (latencies, busy shares, wait and stall cycles, turnarounds, bytes) and
+// the time series must be the same to the last digit.
+namespace {
+
+// The report without what depends on the host: wall time, its rates, the kernel's delta count.
+nlohmann::json simulated(nlohmann::json j) {
+  nlohmann::json out;
+  for (const char* k : {"sim.wall_s", "sim.mb_per_wall_s", "sim.sim_cycles_per_wall_s", "sim.events"})
+    j["metrics"].erase(k);
+  out["metrics"] = j["metrics"];
+  out["time_series"] = j["time_series"];
+  return out;
+}
+
+}  // namespace
+
+TEST(Ahead, EqualsEveryMasterInItsOwnProcessOnRandomTraffic) {
+  const char* ports[] = {"hp0", "hp1", "hp2", "hp3", "acp"};
+  std::mt19937 g(2024);
+  auto pick = [&g](std::initializer_list<const char*> v) { return std::string(v.begin()[g() % v.size()]); };
+  int compared = 0;
+  for (int run = 0; run < 14; ++run) {
+    std::string args, off;
+    unsigned masters = 0;
+    for (unsigned i = 0; i < 5; ++i) {
+      // Run 0 is the four saturating HP masters; the others draw their ports.
+      const bool on = run == 0 ? i < 4 : g() % 3 != 0;
+      const std::string tg = std::string(" --set tg.") + ports[i] + ".";
+      const std::string pt = std::string(" --set ") + ports[i] + ".";
+      args += tg + "enable=" + (on ? "true" : "false");
+      off += tg + "ahead=false";
+      if (!on) continue;
+      ++masters;
+      args += tg + "total_kb=" + std::to_string(run == 0 ? 1024 : 32 + g() % 160);
+      args += pt + "clock_mhz=" + (run == 0 ? "250" : pick({"100", "150", "200", "250"}));
+      if (run == 0) continue;
+      args += tg + "pattern=" + pick({"sequential", "random"});
+      args += tg + "read_fraction=" + pick({"1", "0", "0.5", "0.7"});
+      args += tg + "burst_beats=" + pick({"16", "8", "4", "1"});
+      args += tg + "outstanding=" + std::to_string(1 + g() % 12);
+      args += tg + "rate_mbps=" + pick({"0", "0", "300", "700", "1500"});
+      args += tg + "seed=" + std::to_string(g() % 1000);
+      args += pt + "rd_accept=" + std::to_string(2 + g() % 7);
+      args += pt + "wr_accept=" + std::to_string(2 + g() % 7);
+      args += pt + "latency_cycles=" + pick({"8", "8", "1", "3", "0"});
+      args += pt + "resp_latency_cycles=" + pick({"4", "0", "2"});
+    }
+    if (masters == 0) continue;
+    if (run > 0) {
+      args += " --set ddr.arbitration=" + pick({"round_robin", "round_robin", "priority"});
+      args += " --set ddr.priority_port2=" + pick({"0", "3"});
+      args += " --set ddr.turnaround_cycles=" + pick({"2", "0", "7"});
+      args += " --set ddr.latency_cycles=" + pick({"40", "40", "10"});
+    }
+    auto ahead = sc.run_json(args, "ahead_on");
+    auto plain = sc.run_json(args + off, "ahead_off");
+    ASSERT_FALSE(ahead.is_null() || plain.is_null()) << args;
+    EXPECT_EQ(simulated(ahead), simulated(plain)) << "run " << run << ":" << args;
+    if (run == 0)  // the saturating masters: the kernel sees a handful of their events
+      EXPECT_LT(m(ahead, "sim.events"), m(plain, "sim.events") / 100) << args;
+    ++compared;
+  }
+  EXPECT_GE(compared, 12);
 }
