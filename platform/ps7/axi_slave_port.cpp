@@ -39,6 +39,8 @@ void SlavePortParams::read(Config& c, const std::string& s) {
 AxiSlavePort::AxiSlavePort(sc_core::sc_module_name name, const SlavePortParams& p)
     : sc_module(name), s_axi("s_axi"), m_ddr("m_ddr"), p_(p) {
   period_ = sc_time(1e6 / p_.clock_mhz, sc_core::SC_PS);
+  req_lat_ = period_ * double(p_.latency_cycles);
+  resp_lat_ = period_ * double(p_.resp_latency_cycles);
   s_axi.register_nb_transport_fw(this, &AxiSlavePort::nb_fw);
   s_axi.register_b_transport(this, &AxiSlavePort::b_transport);
   m_ddr.register_nb_transport_bw(this, &AxiSlavePort::nb_bw);
@@ -157,8 +159,8 @@ bool AxiSlavePort::forward(tlm::tlm_generic_payload& p, unsigned beats, sc_time 
     wr_fifo_used_ += beats;
     // The PL moves the write beats into the FIFO at one beat per port clock.
     sc_time start = std::max(arrival, wr_chan_free_);
-    wr_chan_free_ = start + period_ * double(beats);
-    delay = wr_chan_free_ - now + period_ * double(p_.latency_cycles);
+    wr_chan_free_ = start + beats_time(beats);
+    delay = wr_chan_free_ - now + req_lat_;
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) {
       v.accepted(true, arrival);
       v.data(true, start, wr_chan_free_);
@@ -167,7 +169,7 @@ bool AxiSlavePort::forward(tlm::tlm_generic_payload& p, unsigned beats, sc_time 
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) { v.accepted(false, arrival); });
     ++rd_out_;
     rd_fifo_used_ += beats;
-    delay = arrival - now + period_ * double(p_.latency_cycles);
+    delay = arrival - now + req_lat_;
   }
   if (ahead_) {
     ddr_->ahead_queue(ddr_src_, p, now + delay);  // a latency > 0: never decided on arrival
@@ -186,14 +188,14 @@ sc_time AxiSlavePort::on_ddr_done(tlm::tlm_generic_payload& p, const sc_time& dd
   const AxiExt& a = ext_of(p, d);
   sc_time done_at;
   if (p.is_write()) {
-    done_at = ddr_done + period_ * double(p_.resp_latency_cycles);
+    done_at = ddr_done + resp_lat_;
     schedule_release(ddr_done, true, a.beats);
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) { v.response(done_at); });
   } else {
     // Read beats leave the FIFO toward the PL at one per port clock.
     sc_time start = std::max(ddr_done, rd_chan_free_);
-    rd_chan_free_ = start + period_ * double(a.beats);
-    done_at = rd_chan_free_ + period_ * double(p_.resp_latency_cycles);
+    rd_chan_free_ = start + beats_time(a.beats);
+    done_at = rd_chan_free_ + resp_lat_;
     schedule_release(rd_chan_free_, false, a.beats);
     if (VcdWriter::active()) waves(p, [&](AxiWave& v) { v.data(false, start, rd_chan_free_); });
   }

@@ -143,6 +143,17 @@ class AxiSlavePort final : public sc_core::sc_module {
   unsigned ddr_src_ = 0;
   bool ahead_ = false;  // in ahead_request()
   sc_core::sc_time period_;
+  sc_core::sc_time req_lat_, resp_lat_;  // latency_cycles, resp_latency_cycles x period_
+  // period_ x beats, kept for the last burst length.
+  const sc_core::sc_time& beats_time(unsigned beats) {
+    if (beats != bt_beats_) {
+      bt_beats_ = beats;
+      bt_ = period_ * double(beats);
+    }
+    return bt_;
+  }
+  unsigned bt_beats_ = 0;
+  sc_core::sc_time bt_;
   FastTime ft_;
   unsigned rd_out_ = 0, wr_out_ = 0, rd_fifo_used_ = 0, wr_fifo_used_ = 0;
   sc_core::sc_time rd_chan_free_, wr_chan_free_;

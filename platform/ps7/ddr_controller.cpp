@@ -157,6 +157,7 @@ DdrController::DdrController(sc_core::sc_module_name name, const DdrParams& p)
   period_ps_ = 1e6 / p_.clock_mhz;
   period_ = sc_time(period_ps_, SC_PS);
   never_ = sc_core::sc_max_time();
+  latency_ps_ = p_.latency_cycles * period_ps_;
   period_units_ = period_ps_ * 1e-12 / sc_core::sc_get_time_resolution().to_seconds();
   port_ps_per_byte_ = 1e6 / (p_.port_clock_mhz * p_.port_bits / 8.0);
   pipe_time_ = sc_time(p_.pipeline_cycles * period_ps_, SC_PS);
@@ -211,7 +212,7 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
   const unsigned pt = port_of(static_cast<unsigned>(src));
   sc_time now = sc_core::sc_time_stamp();
   Req r{&p, now + d, pt, static_cast<unsigned>(src)};
-  const sc_time dram_free = ft_.ps(dram_free_ps_);
+  const sc_time dram_free = dram_free_;
   if (d == SC_ZERO_TIME && serves_at_once(pt, now)) {
     d = serve(r, now);  // bus idle: decided at once, early completion on the return path
     ph = tlm::BEGIN_RESP;
@@ -229,8 +230,9 @@ tlm::tlm_sync_enum DdrController::nb_fw(int src, tlm::tlm_generic_payload& p, tl
 bool DdrController::enqueue(const Req& r) {
   auto& q = q_[r.port];
   if (q.empty() || q.back().arrival <= r.arrival) {  // the usual case: it arrives last
+    const bool head = q.empty();
     q.push_back(r);
-    return q.size() == 1;
+    return head;
   }
   auto it = q.end();
   while (it != q.begin() && (it - 1)->arrival > r.arrival) --it;  // keep arrival order
@@ -280,13 +282,13 @@ void DdrController::wake_arbiter(const sc_time& now) {
     if (!have || ready < next) next = ready, have = true;
   }
   if (!have) return;
-  next = std::max(next, ft_.ps(dram_free_ps_));
+  next = std::max(next, dram_free_);
   wake_.notify(next > now ? next - now : SC_ZERO_TIME);
 }
 
 int DdrController::pick(const sc_time& now) const {
   int pick = -1;
-  if (ft_.ps(dram_free_ps_) <= now)
+  if (dram_free_ <= now)
     for (unsigned k = 0; k < kPorts; ++k) {
       unsigned i = (rr_ + k) % kPorts;
       if (q_[i].empty()) continue;
@@ -336,17 +338,16 @@ sc_time DdrController::ahead_next_serve() const {
     const sc_time ready = std::max(q_[i].front().arrival, port_free_[i]);
     if (!have || ready < next) next = ready, have = true;
   }
-  return have ? std::max(next, ft_.ps(dram_free_ps_)) : next;
+  return have ? std::max(next, dram_free_) : next;
 }
 
-DdrController::Served DdrController::ahead_take() {
-  // What arbitrate() does at ahead_next_serve().
-  const sc_time at = ahead_next_serve();
+DdrController::Served DdrController::ahead_take(const sc_time& at) {
+  // What arbitrate() does then.
   return take(static_cast<unsigned>(pick(at)), at);
 }
 
 void DdrController::ahead_serve() {
-  const Served s = ahead_take();
+  const Served s = ahead_take(ahead_next_serve());
   respond(s.p, s.src, s.done - sc_core::sc_time_stamp());
 }
 
@@ -411,7 +412,14 @@ sc_time DdrController::serve(const Req& r, const sc_time& now) {
   // A burst occupies the data bus for its full beats even when strobes mask some bytes (a
   // payload without the extension is one beat of its length, as axi_of() says).
   uint64_t bus_bytes = std::max<uint64_t>(len, ext ? uint64_t(ext->beats) * ext->beat_bytes : len);
-  double service_ps = bus_bytes * 1e12 / (p_.peak_bytes_per_s() * eff);
+  // Bursts are mostly of one size and kind: the last service time is kept (the same doubles).
+  if (bus_bytes != svc_bytes_ || eff != svc_eff_) {
+    svc_bytes_ = bus_bytes;
+    svc_eff_ = eff;
+    svc_ps_ = bus_bytes * 1e12 / (p_.peak_bytes_per_s() * eff);
+    svc_port_ = ft_.ps(bus_bytes * port_ps_per_byte_);
+  }
+  const double service_ps = svc_ps_;
   double start_ps = std::max(dram_free_ps_, now_ps);
   if (write != last_write_ && (st.read_bursts + st.write_bursts + turnarounds_) > 0) {
     start_ps += p_.turnaround_cycles * period_ps_;
@@ -419,9 +427,10 @@ sc_time DdrController::serve(const Req& r, const sc_time& now) {
   }
   last_write_ = write;
   dram_free_ps_ = start_ps + service_ps;
+  dram_free_ = ft_.ps(dram_free_ps_);
   busy_ps_ += service_ps;
   if (Timeline* tl = Timeline::active()) tl->busy("DDR", "DDR utilisation %", start_ps * 1e-6, dram_free_ps_ * 1e-6);
-  port_free_[r.port] = now + ft_.ps(bus_bytes * port_ps_per_byte_);
+  port_free_[r.port] = now + svc_port_;
   if (write) {
     st.write_bytes += len;
     ++st.write_bursts;
@@ -434,7 +443,7 @@ sc_time DdrController::serve(const Req& r, const sc_time& now) {
     busy_off_ev_.notify(sc_time(dram_free_ps_ - now_ps, SC_PS));
   }
   double done_ps = std::max(dram_free_ps_, ft_.seconds(port_free_[r.port]) * 1e12);
-  return ft_.ps(done_ps - now_ps + p_.latency_cycles * period_ps_);
+  return ft_.ps(done_ps - now_ps + latency_ps_);
 }
 
 // ---- ddr.model = device ----------------------------------------------------------------
@@ -631,6 +640,7 @@ void DdrController::scheduled(const DdrTxn& t, const DramDevice::Plan& pl, int64
     const sc_time now = sc_core::sc_time_stamp();
     const sc_time beg = cycle_time(pl.data_start);
     dram_free_ps_ = std::max(dram_free_ps_, ft_.seconds(end) * 1e12);
+    dram_free_ = ft_.ps(dram_free_ps_);
     busy_on_ev_.notify(beg > now ? beg - now : SC_ZERO_TIME);
     busy_off_ev_.notify(end > now ? end - now : SC_ZERO_TIME);
   }

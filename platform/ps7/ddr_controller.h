@@ -99,14 +99,14 @@ class DdrController final : public sc_core::sc_module,
   void ahead_end();
   // When the arbiter next serves a queued request (sc_max_time() if none is queued).
   sc_core::sc_time ahead_next_serve() const;
-  // The request the arbiter serves then, served: its payload, source and the (absolute) time
-  // of its response at the controller's port.
+  // The request the arbiter serves then (`at`, ahead_next_serve()'s time), served: its payload,
+  // source and the (absolute) time of its response at the controller's port.
   struct Served {
     tlm::tlm_generic_payload* p;
     unsigned src;
     sc_core::sc_time done;
   };
-  Served ahead_take();
+  Served ahead_take(const sc_core::sc_time& at);
   // ahead_take() with the response sent back through the socket, its delay counted from the
   // kernel's time.
   void ahead_serve();
@@ -160,7 +160,7 @@ class DdrController final : public sc_core::sc_module,
   // Nothing queued, the data bus and port pt free at t: a request of pt arriving then is decided
   // at once.
   bool serves_at_once(unsigned pt, const sc_core::sc_time& t) const {
-    return queues_empty() && ft_.ps(dram_free_ps_) <= t && port_free_[pt] <= t;
+    return queues_empty() && dram_free_ <= t && port_free_[pt] <= t;
   }
 
   DdrParams p_;
@@ -175,6 +175,13 @@ class DdrController final : public sc_core::sc_module,
   std::array<sc_core::sc_time, kPorts> port_free_{};
   std::array<uint64_t, kSources> next_addr_{};
   double dram_free_ps_ = 0;  // fractional picoseconds keep the long-run rate exact
+  sc_core::sc_time dram_free_;  // ft_.ps(dram_free_ps_)
+  double latency_ps_ = 0;       // latency_cycles x period
+  // serve()'s last service time: the data bus's and (svc_port_) the port's for that burst size
+  // and efficiency.
+  uint64_t svc_bytes_ = 0;
+  double svc_eff_ = 0, svc_ps_ = 0;
+  sc_core::sc_time svc_port_;
   bool last_write_ = false;
   unsigned rr_ = 0;
   sc_core::sc_event wake_;

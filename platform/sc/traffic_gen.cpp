@@ -22,6 +22,7 @@ struct TrafficGen::Group {
   std::array<TrafficGen*, DdrController::kSources> by_src{};
   unsigned srcs = 0;
   bool running = false;
+  sc_time never = sc_core::sc_max_time();
   TrafficGen* first = nullptr;  // the member next() found, or none: the arbiter's decision
   void run_ahead();
   // The group's next activity, at t: false if none, or if it is one the kernel must take (two
@@ -244,6 +245,7 @@ void TrafficGen::set_ps_port(AxiSlavePort& port) {
     groups[port.ddr()] = g;
   }
   port_ = &port;
+  ddr_port_ = DdrController::port_of(port.ddr_source());
   group_ = g;
   g->members.push_back(this);
   g->by_src[port.ddr_source()] = this;
@@ -288,13 +290,10 @@ bool TrafficGen::Group::next(sc_time& t) {
       t = m->wake_at_;
       first = m;
     }
-  if (!first) return t != sc_core::sc_max_time();
+  if (!first) return t != never;
   TrafficGen* g = first;
-  const unsigned pt = DdrController::port_of(g->port_->ddr_source());
   for (TrafficGen* h : members)
-    if (h != g && !h->done_ && h->have_wake_ && h->wake_at_ == t &&
-        DdrController::port_of(h->port_->ddr_source()) == pt)
-      return false;
+    if (h != g && h->ddr_port_ == g->ddr_port_ && !h->done_ && h->have_wake_ && h->wake_at_ == t) return false;
   return !g->finishes_at(t) && g->port_->ahead_accepts(t, g->p_.burst_beats);
 }
 
@@ -304,7 +303,7 @@ void TrafficGen::Group::step(const sc_time& t) {
     ++g->activations_ahead;
     return;
   }
-  const DdrController::Served s = ddr->ahead_take();
+  const DdrController::Served s = ddr->ahead_take(t);
   TrafficGen* m = by_src[s.src];
   const sc_time up = m->port_->ahead_done(*s.p, s.done, t);
   m->complete_at(m->slot_of(s.p), up, t);

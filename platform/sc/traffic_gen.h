@@ -106,6 +106,7 @@ class TrafficGen final : public sc_core::sc_module {
   uint64_t burst_ = 0, region_bursts_ = 0;
   bool random_ = false, mixed_ = false;
   AxiSlavePort* port_ = nullptr;
+  unsigned ddr_port_ = 0;  // the DDR controller port behind it
   std::shared_ptr<Group> group_;
   uint64_t bytes_ = 0, issued_bytes_ = 0;
   uint64_t seq_addr_ = 0;
