@@ -203,8 +203,10 @@ int main(int argc, char** argv) {
   }
   const std::string tmp = tmpl, bindir = zvp::reproduce::self_dir();
   zvp::remove_on_signal(tmp, true);
-  // The instruction-set-simulator runs take longest: they are listed (and start) first, so that
-  // the others fill the remaining jobs beside them (the order changes no result).
+  // The instruction-set-simulator runs take longest: they are listed first. Runs start longest
+  // first by the wall times of the last reproduce in the same --out folder
+  // (reproduce_run_times.tsv), those without one first in this order, so that the short ones
+  // fill the jobs beside the long ones at the end (the order changes no result).
   for (const bool iss_pass : {true, false})
     for (auto& t : targets) {
       if (!only.empty() && !only.count(t["id"])) continue;
@@ -223,7 +225,8 @@ int main(int argc, char** argv) {
       run_of[key] = runs.size();
       runs.push_back(r);
     }
-  const std::set<std::string> unused_by = zvp::reproduce::run_all(runs, run_of, {bindir, src, outdir, sets, jobs, quiet});
+  const std::set<std::string> unused_by = zvp::reproduce::run_all(
+      runs, run_of, {bindir, src, outdir, sets, jobs, quiet, outdir + "/reproduce_run_times.tsv"});
 
   nlohmann::json rows = nlohmann::json::array();
   std::vector<size_t> run_order;                // the runs in the order of their first row

@@ -15,12 +15,17 @@ function(zvp_add_test src)
 endfunction()
 
 file(GLOB _unit_tests ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
-list(FILTER _unit_tests EXCLUDE REGEX "test_image_read[.]cpp$")
+list(FILTER _unit_tests EXCLUDE REGEX "test_(image_read|reproduce_runs)[.]cpp$")
 foreach(_t ${_unit_tests})
   zvp_add_test(${_t} zvp_sim)
 endforeach()
 # The image reader against OpenCV's decoders as the reference.
 zvp_add_test(${CMAKE_CURRENT_SOURCE_DIR}/unit/test_image_read.cpp zvp_image zvp_opencv_codecs)
+
+# The run scheduling of reproduce (its own sources, not a library).
+zvp_add_test(${CMAKE_CURRENT_SOURCE_DIR}/unit/test_reproduce_runs.cpp zvp_sim nlohmann_json::nlohmann_json)
+target_sources(test_reproduce_runs PRIVATE ${CMAKE_SOURCE_DIR}/scenarios/common/reproduce_runs.cpp)
+target_compile_definitions(test_reproduce_runs PRIVATE ZVP_ARM_FIRMWARE_DIR="" ZVP_ISS_BUILD=0)
 
 # Tests that live beside an IP: ip/<name>/tests/*.cpp, linked to zvp_ip_<name>.
 foreach(_ip ${ZVP_IP_LIST})

@@ -6,8 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <iterator>
 #include <sstream>
 
@@ -48,6 +52,40 @@ std::string ps_model(const Run& r, const std::vector<std::string>& sets) {
   return mode == "iss" ? "iss" : "native";
 }
 
+std::string run_key(const Run& r, const std::vector<std::string>& sets) {
+  std::string k = r.binary + "|" + r.config + "|" + r.args;
+  if (r.sets)
+    for (const auto& s : sets) k += " --set " + s;
+  return k;
+}
+
+std::map<std::string, double> read_times(const std::string& path) {
+  std::map<std::string, double> t;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    const size_t tab = line.find('\t');
+    if (tab == std::string::npos) continue;  // not a line of this file: ignored
+    char* end = nullptr;
+    const double s = std::strtod(line.c_str(), &end);
+    if (end != line.c_str() + tab || !(s >= 0)) continue;
+    t[line.substr(tab + 1)] = s;
+  }
+  return t;
+}
+
+std::vector<size_t> start_order(const std::vector<Run>& runs, const std::vector<std::string>& sets,
+                                const std::map<std::string, double>& seconds) {
+  std::vector<size_t> order(runs.size());
+  std::vector<double> cost(runs.size(), std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < runs.size(); ++i) {
+    order[i] = i;
+    auto it = seconds.find(run_key(runs[i], sets));
+    if (it != seconds.end()) cost[i] = it->second;
+  }
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return cost[a] > cost[b]; });
+  return order;
+}
+
 std::set<std::string> run_all(std::vector<Run>& runs, std::map<std::string, size_t>& run_of, const RunSetup& setup) {
   const std::string &bindir = setup.bindir, &src = setup.src, &outdir = setup.outdir;
   const std::vector<std::string>& sets = setup.sets;
@@ -56,9 +94,15 @@ std::set<std::string> run_all(std::vector<Run>& runs, std::map<std::string, size
   std::set<std::string> unused_by;
   size_t next = 0, running = 0, done = 0;
   std::map<pid_t, size_t> by_pid;
+  std::map<std::string, double> times;
+  if (!setup.times_file.empty()) times = read_times(setup.times_file);
+  std::vector<size_t> order = start_order(runs, sets, times);
+  using Clock = std::chrono::steady_clock;
+  std::map<size_t, Clock::time_point> started;
   while (done < runs.size()) {
-    while (running < static_cast<size_t>(jobs) && next < runs.size()) {
-      Run& r = runs[next];
+    while (running < static_cast<size_t>(jobs) && next < order.size()) {
+      const size_t ri = order[next];
+      Run& r = runs[ri];
       std::vector<std::string> args = {bindir + "/" + r.binary};
       if (!r.config.empty()) args.insert(args.end(), {"--config", src + "/scenarios/configs/" + r.config});
       std::stringstream ss(r.args);
@@ -79,7 +123,9 @@ std::set<std::string> run_all(std::vector<Run>& runs, std::map<std::string, size
         execv(cargs[0], cargs.data());
         _exit(127);
       }
-      by_pid[pid] = next++;
+      by_pid[pid] = ri;
+      started[ri] = Clock::now();
+      ++next;
       ++running;
     }
     int st = 0;
@@ -91,6 +137,8 @@ std::set<std::string> run_all(std::vector<Run>& runs, std::map<std::string, size
     const size_t idx = it->second;
     Run& r = runs[idx];
     r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    if (r.status == 0)
+      times[run_key(r, sets)] = std::chrono::duration<double>(Clock::now() - started[idx]).count();
     if (r.status == 2 && r.sets && !sets.empty()) {
       // A binary without the component a global --set addresses rejects the key: run it again
       // without the global settings (they cannot change what it computes).
@@ -106,6 +154,7 @@ std::set<std::string> run_all(std::vector<Run>& runs, std::map<std::string, size
         ++done;  // the copy is counted when it ends
         for (auto& ro : run_of)
           if (ro.second == idx) ro.second = runs.size();
+        order.push_back(runs.size());
         runs.push_back(again);
         continue;
       }
@@ -124,6 +173,16 @@ std::set<std::string> run_all(std::vector<Run>& runs, std::map<std::string, size
       std::fprintf(stderr, "\rreproduce: %zu/%zu scenario runs done\033[K", done, runs.size());
   }
   if (!quiet && isatty(2)) std::fprintf(stderr, "\n");
+  if (!setup.times_file.empty()) {
+    std::string text;
+    char num[32];
+    for (const auto& kv : times) {
+      std::snprintf(num, sizeof num, "%.2f", kv.second);
+      text += std::string(num) + "\t" + kv.first + "\n";
+    }
+    // Only the order of later runs depends on it: a file that cannot be written is no error.
+    (void)zvp::write_file_atomic(setup.times_file, text);
+  }
   return unused_by;
 }
 

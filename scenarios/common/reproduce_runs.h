@@ -31,7 +31,20 @@ struct RunSetup {
   std::vector<std::string> sets;    // --set passed to every run
   int jobs = 1;
   bool quiet = false;
+  // Wall seconds of earlier runs (one line per run: seconds, a tab, the run's key), read to
+  // start the longest runs first and rewritten with this call's figures; empty: not used.
+  std::string times_file;
 };
+
+// The key of a run in the times file: binary, config, arguments and the global settings it
+// takes.
+std::string run_key(const Run& r, const std::vector<std::string>& sets);
+// The order in which runs start: those with a known time longest first, the others before
+// them in their given order (a run never seen may be the longest). The order changes which
+// runs share the machine, never a result.
+std::vector<size_t> start_order(const std::vector<Run>& runs, const std::vector<std::string>& sets,
+                                const std::map<std::string, double>& seconds);
+std::map<std::string, double> read_times(const std::string& path);
 
 // Runs `runs` (run_of: key -> index, updated when a run is repeated without the global --set);
 // returns the binaries that did not read the global settings.

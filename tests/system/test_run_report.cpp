@@ -469,6 +469,15 @@ TEST(RunReport, ReproduceNamesEachRunsBottleneckAndPlotsPaperVsSimulated) {
   std::ifstream mdf(md);
   const std::string mds((std::istreambuf_iterator<char>(mdf)), std::istreambuf_iterator<char>());
   EXPECT_NE(mds.find("| rows | run | bottleneck |"), std::string::npos) << mds;
+  // The wall time of each run, for the start order of the next reproduce in this folder.
+  std::ifstream tf(dir + "/reproduce_run_times.tsv");
+  int timed = 0;
+  for (std::string line; std::getline(tf, line);) {
+    EXPECT_EQ(line.rfind("iim|", line.find('\t') + 1), line.find('\t') + 1) << line;
+    EXPECT_GT(std::stod(line), 0.0) << line;
+    ++timed;
+  }
+  EXPECT_EQ(timed, 2);
   if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib is not installed";
   EXPECT_TRUE(is_png(dir + "/reproduce_iim.png")) << r.out;
   EXPECT_FALSE(exists(dir + "/reproduce_stereo.png")) << "only the systems of the rows run";
