@@ -22,6 +22,7 @@ struct TrafficGen::Group {
   std::array<TrafficGen*, DdrController::kSources> by_src{};
   unsigned srcs = 0;
   bool running = false;
+  int rate_shared = -1;  // a rate-limited master shares a controller port (-1: not known yet)
   sc_time never = sc_core::sc_max_time();
   TrafficGen* first = nullptr;  // the member next() found, or none: the arbiter's decision
   void run_ahead();
@@ -262,7 +263,15 @@ void TrafficGen::set_ps_port(AxiSlavePort& port) {
 // so they are left to the kernel, as are a master's last activation, a burst its port would not
 // accept at once and whatever falls at or after the next activity of another process.
 void TrafficGen::Group::run_ahead() {
-  if (sc_core::sc_pending_activity_at_current_time()) return;
+  if (rate_shared < 0) {
+    // Rate-limited masters issue on a fixed grid: two of one controller port meet at one
+    // instant again and again, and each such instant is the kernel's to take.
+    rate_shared = 0;
+    for (TrafficGen* a : members)
+      for (TrafficGen* b : members)
+        if (a != b && a->ddr_port_ == b->ddr_port_ && a->p_.rate_mbps > 0) rate_shared = 1;
+  }
+  if (rate_shared || sc_core::sc_pending_activity_at_current_time()) return;
   for (TrafficGen* m : members)
     if (!m->done_ && (!m->started_ || !m->p_.ahead || !m->port_->ahead_ok())) return;
   // The kernel's events are left alone unless the first activity can be taken here.

@@ -189,12 +189,12 @@ TEST(Ahead, EqualsEveryMasterInItsOwnProcessOnRandomTraffic) {
   std::mt19937 g(2024);
   auto pick = [&g](std::initializer_list<const char*> v) { return std::string(v.begin()[g() % v.size()]); };
   int compared = 0;
-  for (int run = 0; run < 14; ++run) {
+  for (int run = 0; run < 16; ++run) {
     std::string args, off;
     unsigned masters = 0;
     for (unsigned i = 0; i < 5; ++i) {
-      // Run 0 is the four saturating HP masters; the others draw their ports.
-      const bool on = run == 0 ? i < 4 : g() % 3 != 0;
+      // Runs 0 and 1 have the four HP masters (0: saturating); the others draw their ports.
+      const bool on = run <= 1 ? i < 4 : g() % 3 != 0;
       const std::string tg = std::string(" --set tg.") + ports[i] + ".";
       const std::string pt = std::string(" --set ") + ports[i] + ".";
       args += tg + "enable=" + (on ? "true" : "false");
@@ -202,13 +202,14 @@ TEST(Ahead, EqualsEveryMasterInItsOwnProcessOnRandomTraffic) {
       if (!on) continue;
       ++masters;
       args += tg + "total_kb=" + std::to_string(run == 0 ? 1024 : 32 + g() % 160);
-      args += pt + "clock_mhz=" + (run == 0 ? "250" : pick({"100", "150", "200", "250"}));
+      args += pt + "clock_mhz=" + (run <= 1 ? "250" : pick({"100", "150", "200", "250"}));
       if (run == 0) continue;
       args += tg + "pattern=" + pick({"sequential", "random"});
       args += tg + "read_fraction=" + pick({"1", "0", "0.5", "0.7"});
       args += tg + "burst_beats=" + pick({"16", "8", "4", "1"});
       args += tg + "outstanding=" + std::to_string(1 + g() % 12);
-      args += tg + "rate_mbps=" + pick({"0", "0", "300", "700", "1500"});
+      // Run 1: equal rates on every port (their issues meet at one instant on shared ports).
+      args += tg + "rate_mbps=" + (run == 1 ? std::string("700") : pick({"0", "0", "300", "700", "1500"}));
       args += tg + "seed=" + std::to_string(g() % 1000);
       args += pt + "rd_accept=" + std::to_string(2 + g() % 7);
       args += pt + "wr_accept=" + std::to_string(2 + g() % 7);
@@ -230,5 +231,5 @@ TEST(Ahead, EqualsEveryMasterInItsOwnProcessOnRandomTraffic) {
       EXPECT_LT(m(ahead, "sim.events"), m(plain, "sim.events") / 100) << args;
     ++compared;
   }
-  EXPECT_GE(compared, 12);
+  EXPECT_GE(compared, 14);
 }
