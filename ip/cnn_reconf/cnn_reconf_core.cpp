@@ -272,14 +272,18 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
   // Dot-product banks in RegArray order: coefficient (s, t, m) at line K-1-s, word K-1-t.
   ra_len_ = len;
   ra_pad_len_ = (len + 15) / 16 * 16;
+  // The host's paired kernel for this shape takes its coefficients in the paired layout.
+  dots_paired_ = cr::ce_dots_paired_for(ra_pad_len_, cfg_.t_n);
   kdot_dest_.assign(k_block_bytes_, 0);
   kdot_m_.assign(k_block_bytes_, 0);
   for (unsigned b = 0; b < k_block_bytes_; ++b) {
     const unsigned n = b / len, rem = b % len, st = rem / tm_, m = rem % tm_, s = st / l.k, t = st % l.k;
-    kdot_dest_[b] = static_cast<uint16_t>(n * ra_pad_len_ + ((l.k - 1 - s) * l.k + (l.k - 1 - t)) * tm_ + m);
+    const unsigned i = ((l.k - 1 - s) * l.k + (l.k - 1 - t)) * tm_ + m;
+    kdot_dest_[b] = static_cast<uint16_t>(dots_paired_ ? cr::paired_index(n, i, cfg_.t_n) : n * ra_pad_len_ + i);
     kdot_m_[b] = static_cast<uint8_t>(m);
   }
-  for (auto& bank : kdot_) bank.assign(static_cast<size_t>(cfg_.t_n) * ra_pad_len_, 0);
+  for (auto& bank : kdot_)
+    bank.assign(dots_paired_ ? cr::paired_size(ra_pad_len_, cfg_.t_n) : size_t{cfg_.t_n} * ra_pad_len_, 0);
   bord_.assign(ra_pad_len_, 0);
   for (auto& bank : kbank_) std::fill(bank.begin(), bank.end(), int16_t{0});
   kbank_full_[0] = kbank_full_[1] = false;
@@ -517,7 +521,7 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
   const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
   const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
   if (s_lo == 0 && s_hi == k - 1 && t_lo == 0 && t_hi == k - 1) {  // the whole window is inside
-    cr::ce_dots_padded(ra, bank, len, len, tn, out);
+    ce_dots(ra, bank, out);
     return;
   }
   if (s_lo > s_hi || t_lo > t_hi) {
@@ -532,7 +536,7 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
     const int l = (k - 1 - s) * line;
     std::memcpy(bd + l + q_lo * tm, ra + l + (q_lo - d) * tm, bytes);
   }
-  cr::ce_dots_padded(bd, bank, len, len, tn, out);
+  ce_dots(bd, bank, out);
 }
 
 void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, unsigned ng) {

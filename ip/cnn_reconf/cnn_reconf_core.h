@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "ip/cnn_reconf/cnn_reconf_convmac.h"
+#include "ip/cnn_reconf/cnn_reconf_dots.h"
 #include "ip/cnn_reconf/cnn_reconf_regs.h"
 #include "platform/sim/axis.h"
 #include "platform/sim/bram.h"
@@ -234,6 +235,16 @@ class CnnReconfCore final : public Tickable {
   std::vector<uint16_t> kdot_dest_;  // byte of the stream block -> kdot_ index
   std::vector<uint8_t> kdot_m_;      // byte of the stream block -> its ifmap m in the group
   std::vector<int16_t> bord_;        // a border window's valid words, zeros elsewhere (ra_pad_len_)
+  // The T_N CE totals of the window values `win` (ra_pad_len_) with the coefficients `bank`: the
+  // paired kernel of the layer's shape when the host has one (banks in its layout), else the
+  // padded kernel on the plain layout.
+  cnn_reconf::CePairedFn dots_paired_ = nullptr;
+  void ce_dots(const int16_t* win, const int16_t* bank, int32_t* out) const {
+    if (dots_paired_)
+      dots_paired_(win, bank, out);
+    else
+      cnn_reconf::ce_dots_padded(win, bank, ra_pad_len_, ra_pad_len_, cfg_.t_n, out);
+  }
 
   // Pipeline: ConvMAC stage (lat_cm_) then final chain + Ofmaps store + ReLU (lat_tail_). Both
   // advance together, so a window is one token in a ring of lat_cm_ + lat_tail_ slots with the

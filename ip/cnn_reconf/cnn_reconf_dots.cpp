@@ -29,6 +29,7 @@ ZVP_SIMD_CLONES void ce_dots_padded_generic(const int16_t* win, const int16_t* c
 // GCC 12's AVX-512 shuffle intrinsics start from an "undefined" vector it then reports.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 // The same sums with the T_N accumulators reduced together (a transposing add tree) instead of
 // one horizontal sum per CE, which is most of the work at the RegArray's 80-112 values. Integer
 // sums: any order gives the same totals.
@@ -119,6 +120,40 @@ __attribute__((target("avx2"))) void ce_dots_padded_avx2(const int16_t* win, con
 }
 #undef ZVP_TN_SWITCH
 #undef ZVP_ACC_ALL
+// The paired layout (cnn_reconf_dots.h): B blocks of 16 values, P CE pairs. Two sets of
+// accumulators (even and odd blocks) halve the multiply-add chains; the reduction folds the
+// 128-bit lanes of each CE, then the four values left per lane.
+template <unsigned B, unsigned P>
+__attribute__((target("avx512f,avx512bw,avx512vl,avx512vnni"))) void paired_avx512(const int16_t* win,
+                                                                                  const int16_t* coef,
+                                                                                  int32_t* out) {
+  __m512i a[2][4];
+  for (unsigned h = 0; h < 2; ++h)
+    for (unsigned p = 0; p < 4; ++p) a[h][p] = _mm512_setzero_si512();
+#pragma GCC unroll 8
+  for (unsigned b = 0; b < B; ++b) {
+    const __m512i w = _mm512_broadcast_i64x4(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(win + 16 * b)));
+#pragma GCC unroll 4
+    for (unsigned p = 0; p < P; ++p)
+      a[b & 1][p] = _mm512_dpwssd_epi32(a[b & 1][p], w, _mm512_loadu_si512(coef + (b * P + p) * 32));
+  }
+  __m512i c[4];
+  for (unsigned p = 0; p < 4; ++p) c[p] = B > 1 ? _mm512_add_epi32(a[0][p], a[1][p]) : a[0][p];
+  // Pair p: lanes 0-1 CE 2p, lanes 2-3 CE 2p+1 -> one 128-bit lane per CE (CEs 0-3, 4-7).
+  const __m512i s0 = _mm512_add_epi32(_mm512_shuffle_i64x2(c[0], c[1], 0x88), _mm512_shuffle_i64x2(c[0], c[1], 0xDD));
+  const __m512i s1 = _mm512_add_epi32(_mm512_shuffle_i64x2(c[2], c[3], 0x88), _mm512_shuffle_i64x2(c[2], c[3], 0xDD));
+  // Per lane k: CE k in element 0, CE 4+k in element 1.
+  const __m512i t = _mm512_add_epi32(_mm512_unpacklo_epi32(s0, s1), _mm512_unpackhi_epi32(s0, s1));
+  const __m512i u = _mm512_add_epi32(t, _mm512_shuffle_epi32(t, _MM_PERM_BADC));
+  const __m512i r = _mm512_permutexvar_epi32(_mm512_setr_epi32(0, 4, 8, 12, 1, 5, 9, 13, 0, 0, 0, 0, 0, 0, 0, 0), u);
+  _mm512_mask_storeu_epi32(out, static_cast<__mmask16>((1u << (2 * P)) - 1), r);
+}
+// Kernels by blocks (1..7) and pairs (1..4), for an even T_N (an odd one runs the plain kernel).
+template <unsigned B>
+constexpr CePairedFn paired_row[4] = {paired_avx512<B, 1>, paired_avx512<B, 2>, paired_avx512<B, 3>,
+                                      paired_avx512<B, 4>};
+constexpr const CePairedFn* paired_table[7] = {paired_row<1>, paired_row<2>, paired_row<3>, paired_row<4>,
+                                               paired_row<5>, paired_row<6>, paired_row<7>};
 #pragma GCC diagnostic pop
 CeDotsFn pick_ce_dots_padded() {
   __builtin_cpu_init();
@@ -132,6 +167,20 @@ CeDotsFn pick_ce_dots_padded() { return ce_dots_padded_generic; }
 }  // namespace
 
 const CeDotsFn ce_dots_padded = pick_ce_dots_padded();
+
+CePairedFn ce_dots_paired_for(size_t len, unsigned tn) {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  static const bool vnni = (__builtin_cpu_init(), __builtin_cpu_supports("avx512bw") &&
+                                                      __builtin_cpu_supports("avx512vl") &&
+                                                      __builtin_cpu_supports("avx512vnni"));
+  if (!vnni || len == 0 || len % 16 || len > kPairedMaxLen || tn < 1 || tn > 8 || tn % 2) return nullptr;
+  return paired_table[len / 16 - 1][tn / 2 - 1];
+#else
+  (void)len;
+  (void)tn;
+  return nullptr;
+#endif
+}
 
 std::vector<CeDotsKernel> ce_dots_padded_kernels() {
   std::vector<CeDotsKernel> k{{"generic", ce_dots_padded_generic}};

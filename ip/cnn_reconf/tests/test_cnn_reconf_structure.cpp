@@ -158,3 +158,33 @@ TEST(CnnReconfStructure, CeDotKernelsAgree) {
     }
   }
 }
+
+// The paired kernels (coefficients of two CEs side by side) give the portable kernel's totals on
+// the plain layout, for every shape they exist for, and write T_N totals only.
+TEST(CnnReconfStructure, PairedCeDotKernelsAgreeWithThePlainKernel) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> v(-128, 127);
+  const auto plain = crl::ce_dots_padded_kernels().front();
+  unsigned shapes = 0;
+  for (size_t len = 16; len <= crl::kPairedMaxLen; len += 16)
+    for (unsigned tn = 1; tn <= 8; ++tn) {
+      const crl::CePairedFn fn = crl::ce_dots_paired_for(len, tn);
+      if (!fn) continue;
+      ++shapes;
+      for (unsigned rep = 0; rep < 3; ++rep) {
+        std::vector<int16_t> win(len), coef(tn * len), paired(crl::paired_size(len, tn), 0);
+        for (auto& x : win) x = static_cast<int16_t>(rep == 0 ? 255 : v(rng));  // 8-bit ifmap values
+        for (auto& x : coef) x = static_cast<int16_t>(rep == 0 ? -128 : v(rng));
+        for (unsigned n = 0; n < tn; ++n)
+          for (size_t i = 0; i < len; ++i) paired[crl::paired_index(n, i, tn)] = coef[n * len + i];
+        int32_t want[8], got[9];
+        plain.fn(win.data(), coef.data(), len, len, tn, want);
+        std::fill(std::begin(got), std::end(got), 12345);
+        fn(win.data(), paired.data(), got);
+        for (unsigned n = 0; n < tn; ++n) EXPECT_EQ(got[n], want[n]) << "len " << len << " tn " << tn << " CE " << n;
+        EXPECT_EQ(got[tn], 12345) << "wrote past T_N = " << tn;
+      }
+    }
+  if (shapes == 0) GTEST_SKIP() << "no paired kernel on this host (no AVX-512 VNNI)";
+  EXPECT_EQ(shapes, crl::kPairedMaxLen / 16 * 4);  // every even T_N and length
+}
