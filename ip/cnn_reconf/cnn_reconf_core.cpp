@@ -5,6 +5,9 @@
 #include <cstring>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "ip/cnn_reconf/cnn_reconf_dots.h"
 #include "ip/cnn_simd/cnn_ref.h"
@@ -306,6 +309,18 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
   ws_ = ws_mg_ = ws_ng_ = wr_ = wc_ = 0;
   windows_issued_ = 0;
   update_window_need();
+  // Output rows and columns whose windows lie inside the ifmap (no padding, no neighbouring frame).
+  macs_per_window_ = uint64_t{tm_} * kk_ * cfg_.t_n;
+  row_inside_.assign(ho_, 0);
+  col_inside_.assign(wo_, 0);
+  for (unsigned i = 0; i < ho_; ++i) {
+    const int y0 = static_cast<int>(i * l.stride) - static_cast<int>(l.pad);
+    row_inside_[i] = y0 >= 0 && y0 + static_cast<int>(l.k) <= static_cast<int>(l.h);
+  }
+  for (unsigned i = 0; i < wo_; ++i) {
+    const int x0 = static_cast<int>(i * l.stride) - static_cast<int>(l.pad);
+    col_inside_[i] = x0 >= 0 && x0 + static_cast<int>(l.k) <= static_cast<int>(l.w);
+  }
 
   // Pipeline.
   lat_cm_ = cr::ConvMacNetlist(pat, false).latency();
@@ -327,12 +342,12 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
 }
 
 void CnnReconfCore::load_kernels() {
-  // Bank kl_step_ % 2 is free once every window of step kl_step_ - 2 has left the buffer.
-  if (kl_step_ >= steps_ || (kl_step_ >= 2 && ws_ + 2 <= kl_step_)) return;
   const unsigned bank = kl_step_ & 1;
-  if (kbank_full_[bank]) return;
-  AxisBeat b;
-  if (!kin_.try_pop(b)) return;
+  if (!kin_.can_pop()) {
+    kin_.note_starve();
+    return;
+  }
+  const AxisBeat& b = kin_.pop_ref();
   ++kernel_beats;
   int16_t* dst = kbank_[bank].data();
   int16_t* dot = kdot_[bank].data();
@@ -352,59 +367,85 @@ void CnnReconfCore::load_kernels() {
   }
 }
 
-bool CnnReconfCore::next_position(int16_t* dst) {
+void CnnReconfCore::take_position(int16_t* dst) {
   if (cur_left_ == 0) {
-    AxisBeat beat;
-    if (!in_.try_pop(beat)) return false;
+    const AxisBeat& beat = in_.pop_ref();
     ++in_beats;
+    const uint64_t d = beat.data[0];
     if (ppb_ == 1) {  // T_M = 8: the beat is the position
-      for (unsigned i = 0; i < 8; ++i) dst[i] = static_cast<uint8_t>(beat.data[0] >> (8 * i));
+#if defined(__SSE2__)
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(dst),
+                       _mm_unpacklo_epi8(_mm_cvtsi64_si128(static_cast<long long>(d)), _mm_setzero_si128()));
+#else
+      for (unsigned i = 0; i < 8; ++i) dst[i] = static_cast<uint8_t>(d >> (8 * i));
+#endif
       if (++pos_in_frame_ == frame_) pos_in_frame_ = 0;
-      return true;
+      return;
     }
-    for (unsigned i = 0; i < 8; ++i) cur_[i] = static_cast<uint8_t>(beat.data[0] >> (8 * i));
+    for (unsigned i = 0; i < 8; ++i) cur_[i] = static_cast<uint8_t>(d >> (8 * i));
     cur_left_ = ppb_;
     cur_idx_ = 0;
   }
-  // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group (eight
-  // values copied, the T_M of them used; cur_ is padded).
-  std::memcpy(dst, cur_ + cur_idx_ * tm_, 8 * sizeof(int16_t));
+  // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group.
+  copy_word(dst, cur_ + cur_idx_ * tm_, tm_);
   ++cur_idx_;
   --cur_left_;
   if (++pos_in_frame_ == frame_) {  // a frame ends with its own (possibly partial) beat
     pos_in_frame_ = 0;
     cur_left_ = 0;
   }
+}
+
+bool CnnReconfCore::next_position(int16_t* dst) {
+  if (cur_left_ == 0 && !in_.can_pop()) {
+    in_.note_starve();
+    return false;
+  }
+  take_position(dst);
   return true;
 }
 
-void CnnReconfCore::shift(const int16_t* pos) {
-  const unsigned k = lp_.k, tm = tm_, line = k * tm;
-  if (ra_off_ < tm) {
+template <unsigned TM>
+int16_t* CnnReconfCore::shift_room_tm() {
+  const unsigned k = lp_.k, line = k * TM;
+  if (ra_off_ < TM) {
     std::memmove(&ra_buf_[ra_top_], &ra_buf_[ra_off_], ra_len_ * sizeof(int16_t));
     ra_off_ = ra_top_;
   }
   // Every word moves one position up: word K-1 of line l (its line output) becomes word 0 of
   // line l+1, the last word of line K-1 leaves.
-  ra_off_ -= tm;
+  ra_off_ -= TM;
   int16_t* ra = &ra_buf_[ra_off_];
   if (lsb_depth_ > 0) {
     // One read and one write at the pointer: the word read was written W-K shifts ago. The line
     // outputs, concatenated, are the write word; slice l-1 of the read word enters line l.
     int16_t* word = &lsb_[static_cast<size_t>(lsb_ptr_) * lsbw_];
     for (unsigned l = 1; l < k; ++l) {
-      int16_t tmp[8];
-      copy_word(tmp, ra + l * line, tm);
-      copy_word(ra + l * line, word + (l - 1) * tm, tm);
-      copy_word(word + (l - 1) * tm, tmp, tm);
+      int16_t tmp[TM];
+      std::memcpy(tmp, ra + l * line, sizeof tmp);
+      std::memcpy(ra + l * line, word + (l - 1) * TM, sizeof tmp);
+      std::memcpy(word + (l - 1) * TM, tmp, sizeof tmp);
     }
     if (++lsb_ptr_ == lsb_depth_) {
       lsb_ptr_ = 0;
       ++lsb_wraps_;
     }
   }  // W = K: the lines follow each other directly
-  copy_word(ra, pos, tm);
   ++shifted_;
+  return ra;
+}
+
+int16_t* CnnReconfCore::shift_room() {
+  switch (tm_) {
+    case 8:
+      return shift_room_tm<8>();
+    case 4:
+      return shift_room_tm<4>();
+    case 2:
+      return shift_room_tm<2>();
+    default:
+      return shift_room_tm<1>();
+  }
 }
 
 void CnnReconfCore::update_window_need() {
@@ -442,6 +483,8 @@ void CnnReconfCore::issue_window(uint64_t cycle) {
   int32_t* out = &vals_[static_cast<size_t>(head_) * cfg_.t_n];
   if (cfg_.netlist_eval)
     convmac_window(y0, x0, j, ws_mg_ == mgs_ - 1 ? m_last_ : tm_, out);
+  else if (row_inside_[wr_] && col_inside_[wc_])  // one dot product over the RegArray as it stands
+    ce_dots(ra(), kdot_[ws_ & 1].data(), out);
   else
     dot_window(y0, x0, j, out);
   Token& t = ring_[head_];
@@ -457,7 +500,7 @@ void CnnReconfCore::issue_window(uint64_t cycle) {
     first_win_advance_ = advances_;
   }
   ++windows;
-  macs += uint64_t{tm_} * kk_ * cfg_.t_n;
+  macs += macs_per_window_;
   advance_window_pointer();
 }
 
@@ -573,6 +616,27 @@ void CnnReconfCore::finalize(const Token& t, const int32_t* sums) {
   // Ofmaps store: pixel-wise accumulation over the ifmap groups; the last group goes on to ReLU.
   const unsigned tn = cfg_.t_n, mg = t.mg, ng = t.ng;
   int32_t* mem = &ofm_[(static_cast<size_t>(t.r) * wo_ + t.c) * tn];
+#if defined(__SSE2__)
+  if (tn == 8) {  // two 4-lane vectors; ReLU, shift and clamp by saturating packs (x <= 0 -> 0)
+    __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sums));
+    __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sums + 4));
+    if (mg != 0) {
+      lo = _mm_add_epi32(lo, _mm_loadu_si128(reinterpret_cast<const __m128i*>(mem)));
+      hi = _mm_add_epi32(hi, _mm_loadu_si128(reinterpret_cast<const __m128i*>(mem + 4)));
+    }
+    if (mg + 1 < mgs_) {
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(mem), lo);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(mem + 4), hi);
+      return;
+    }
+    const __m128i sh = _mm_cvtsi32_si128(static_cast<int>(lp_.shift));
+    const __m128i q16 = _mm_packs_epi32(_mm_sra_epi32(lo, sh), _mm_sra_epi32(hi, sh));
+    alignas(16) uint8_t q[16];
+    _mm_store_si128(reinterpret_cast<__m128i*>(q), _mm_packus_epi16(q16, q16));
+    output_value(q, t.r, t.c, ng);
+    return;
+  }
+#endif
   if (mg == 0) {
     std::memcpy(mem, sums, sizeof(int32_t) * tn);
   } else {
@@ -605,7 +669,9 @@ void CnnReconfCore::tick(uint64_t cycle) {
     if (!busy_) return;
   }
   ++busy_cycles;
-  load_kernels();  // the Kernels store has its own port; it is not behind the clock enable
+  // The Kernels store has its own port; it is not behind the clock enable. Bank kl_step_ % 2 is
+  // free once every window of step kl_step_ - 2 has left the buffer.
+  if (kl_step_ < steps_ && !(kl_step_ >= 2 && ws_ + 2 <= kl_step_) && !kbank_full_[kl_step_ & 1]) load_kernels();
   if (out_valid_) {
     if (!out_.try_push(out_reg_)) {
       ++out_stall_cycles;  // clock enable low: buffer and pipeline hold
@@ -641,17 +707,17 @@ void CnnReconfCore::tick(uint64_t cycle) {
     }
     if (!wait && windows_issued_ < windows_total_ && shifted_ <= need_) {
       if (shifted_ < positions_) {
-        int16_t pos[8];
-        if (next_position(pos)) {
-          shift(pos);
+        if (cur_left_ > 0 || in_.can_pop()) {
+          take_position(shift_room());  // the new position enters word 0 of line 0
           shifted = true;
         } else {
+          in_.note_starve();
           ++in_starve_cycles;
           starved = true;
         }
       } else {
         static const int16_t kZero[8] = {};
-        shift(kZero);  // after the last frame: padding rows enter without input
+        copy_word(shift_room(), kZero, tm_);  // after the last frame: padding rows enter without input
         shifted = true;
       }
     }

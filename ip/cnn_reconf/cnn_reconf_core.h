@@ -164,8 +164,15 @@ class CnnReconfCore final : public Tickable {
 
   void begin_layer(uint64_t cycle);
   void load_kernels();
-  bool next_position(int16_t* dst);  // ifmap unpacker; false when no beat is available
-  void shift(const int16_t* pos);
+  // Ifmap unpacker: the next position's T_M values into dst, when a beat is there or a packed
+  // beat has positions left (take_position: the caller checked).
+  void take_position(int16_t* dst);
+  bool next_position(int16_t* dst);  // false (a starve) when no beat is available
+  // Shifts the RegArray and the Line Shift Buffer by one position and returns word 0 of line 0,
+  // where the new position's T_M values go.
+  int16_t* shift_room();
+  template <unsigned TM>
+  int16_t* shift_room_tm();
   void issue_window(uint64_t cycle);
   // Calls f(s, t, src) for each window position (row s, column t) inside the ifmap; src points
   // at that position's T_M ifmap words in the RegArray.
@@ -196,6 +203,8 @@ class CnnReconfCore final : public Tickable {
   uint64_t start_cycle_ = 0;
   unsigned cms_ = 4, bank_slots_ = 0, lsbw_ = 16;  // ConvMACs per CE, bank slots per CE, LSB word
   std::vector<unsigned> bounds_;
+  uint64_t macs_per_window_ = 0;
+  std::vector<uint8_t> row_inside_, col_inside_;  // per output row / column: window inside the ifmap
 
   // Ifmap unpacker: the bytes of the current beat (and room for an eight-value copy from any).
   int16_t cur_[16] = {};

@@ -98,12 +98,14 @@ LayerStreamer::LayerStreamer(AxisFifo& ifmap, AxisFifo& kernel, const CnnReconfL
 
 void LayerStreamer::tick(uint64_t cycle) {
   if (!ifmap_done() && cycle >= in_start_ && cycle >= in_next_ && in_.can_push()) {
-    AxisBeat b;  // = ifmap_beat(maps_, l_, c_, img_, iq_)
+    AxisBeat& b = in_.push_slot();  // = ifmap_beat(maps_, l_, c_, img_, iq_), every field set
+    b.data = {};
     b.data[0] = iwords_[img_ * fbeats_ + iq_];
     b.last = iq_ + 1 == fbeats_;
     b.keep = b.last ? keep_end_ : keep_full_;
+    b.user = 0;
+    b.id = 0;
     b.dest = static_cast<uint8_t>(img_);
-    in_.try_push(b);
     if (first_ifmap_cycle == kNever) first_ifmap_cycle = cycle;
     last_ifmap_cycle = cycle;
     ++ifmap_beats_sent;
@@ -115,7 +117,7 @@ void LayerStreamer::tick(uint64_t cycle) {
     }
   }
   if (!kernel_done() && cycle >= k_start_ && cycle >= k_next_ && kin_.can_push()) {
-    kin_.try_push(kernel_beat(kern_, l_, c_, kmg_, kng_, kq_));
+    kin_.push_slot() = kernel_beat(kern_, l_, c_, kmg_, kng_, kq_);
     k_next_ = cycle + k_interval_;
     if (++kq_ == kbeats_) {
       kq_ = 0;
@@ -131,11 +133,13 @@ class CountingSink final : public Tickable {
  public:
   CountingSink(AxisFifo& in, bool keep) : in_(in), keep_(keep) {}
   void tick(uint64_t) override {
-    AxisBeat b;
-    if (in_.try_pop(b)) {
-      ++count;
-      if (keep_) beats.push_back(b);
+    if (!in_.can_pop()) {
+      in_.note_starve();
+      return;
     }
+    const AxisBeat& b = in_.pop_ref();
+    ++count;
+    if (keep_) beats.push_back(b);
   }
   uint64_t count = 0;
   std::vector<AxisBeat> beats;
