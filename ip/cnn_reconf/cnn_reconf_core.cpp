@@ -476,20 +476,33 @@ void CnnReconfCore::advance_window_pointer() {
 }
 
 void CnnReconfCore::issue_window(uint64_t cycle) {
-  const int st = static_cast<int>(lp_.stride), pd = static_cast<int>(lp_.pad);
-  const int w = static_cast<int>(lp_.w);
-  const int y0 = static_cast<int>(wr_) * st - pd, x0 = static_cast<int>(wc_) * st - pd;
-  const int j = std::min(x0 + static_cast<int>(lp_.k) - 1, w - 1);
   int32_t* out = &vals_[static_cast<size_t>(head_) * cfg_.t_n];
-  if (cfg_.netlist_eval)
-    convmac_window(y0, x0, j, ws_mg_ == mgs_ - 1 ? m_last_ : tm_, out);
-  else if (row_inside_[wr_] && col_inside_[wc_])  // one dot product over the RegArray as it stands
-    ce_dots(ra(), kdot_[ws_ & 1].data(), out);
-  else
-    dot_window(y0, x0, j, out);
+  if (!cfg_.netlist_eval && row_inside_[wr_] && col_inside_[wc_]) {
+    ce_dots(ra(), kdot_[ws_ & 1].data(), out);  // one dot product over the RegArray as it stands
+  } else {
+    const int st = static_cast<int>(lp_.stride), pd = static_cast<int>(lp_.pad);
+    const int w = static_cast<int>(lp_.w);
+    const int y0 = static_cast<int>(wr_) * st - pd, x0 = static_cast<int>(wc_) * st - pd;
+    const int j = std::min(x0 + static_cast<int>(lp_.k) - 1, w - 1);
+    if (cfg_.netlist_eval)
+      convmac_window(y0, x0, j, ws_mg_ == mgs_ - 1 ? m_last_ : tm_, out);
+    else
+      switch (tm_) {
+        case 8:
+          dot_window<8>(y0, x0, j, out);
+          break;
+        case 4:
+          dot_window<4>(y0, x0, j, out);
+          break;
+        case 2:
+          dot_window<2>(y0, x0, j, out);
+          break;
+        default:
+          dot_window<1>(y0, x0, j, out);
+      }
+  }
   Token& t = ring_[head_];
   t.valid = true;
-  t.step = ws_;
   t.mg = ws_mg_;
   t.ng = ws_ng_;
   t.r = wr_;
@@ -555,10 +568,11 @@ void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* 
 // RegArray as it stands; a border window's valid words are copied to where their coefficients
 // are, in a zeroed copy (bord_), and go through the same kernel. Each CE's total in out[n] (the
 // sums are exact in 32 bits: see cnn_reconf_dots.h).
+template <unsigned TM>
 void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
-  const int k = static_cast<int>(lp_.k), tm = static_cast<int>(tm_), line = k * tm;
+  const int k = static_cast<int>(lp_.k), line = k * static_cast<int>(TM);
   const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
-  const unsigned tn = cfg_.t_n, len = ra_pad_len_;
+  const unsigned len = ra_pad_len_;
   const int16_t* ra = this->ra();
   const int16_t* bank = kdot_[ws_ & 1].data();
   const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
@@ -568,16 +582,17 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
     return;
   }
   if (s_lo > s_hi || t_lo > t_hi) {
-    std::fill_n(out, tn, int32_t{0});
+    std::fill_n(out, cfg_.t_n, int32_t{0});
     return;
   }
   int16_t* bd = bord_.data();
-  std::fill_n(bd, len, int16_t{0});
-  const int d = x0 + k - 1 - j, q_lo = k - 1 - t_hi;
-  const size_t bytes = static_cast<size_t>((t_hi - t_lo + 1) * tm) * sizeof(int16_t);
+  for (unsigned i = 0; i < len; i += 16) std::memset(bd + i, 0, 16 * sizeof(int16_t));  // len: multiple of 16
+  const int d = x0 + k - 1 - j, q_lo = k - 1 - t_hi, words = t_hi - t_lo + 1;
   for (int s = s_lo; s <= s_hi; ++s) {
     const int l = (k - 1 - s) * line;
-    std::memcpy(bd + l + q_lo * tm, ra + l + (q_lo - d) * tm, bytes);
+    int16_t* dst = bd + l + q_lo * static_cast<int>(TM);
+    const int16_t* src = ra + l + (q_lo - d) * static_cast<int>(TM);
+    for (int q = 0; q < words; ++q) std::memcpy(dst + q * TM, src + q * TM, TM * sizeof(int16_t));
   }
   ce_dots(bd, bank, out);
 }

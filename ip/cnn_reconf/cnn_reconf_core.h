@@ -159,7 +159,7 @@ class CnnReconfCore final : public Tickable {
  private:
   struct Token {
     bool valid = false;
-    unsigned step = 0, mg = 0, ng = 0, r = 0, c = 0;
+    unsigned mg = 0, ng = 0, r = 0, c = 0;
   };
 
   void begin_layer(uint64_t cycle);
@@ -181,6 +181,7 @@ class CnnReconfCore final : public Tickable {
   // The T_N CE totals of the window at (y0, x0), newest column j, into `out` (T_N): through the
   // ConvMAC slots (netlist_eval, mv ifmaps valid) or as dense dot products.
   void convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out);
+  template <unsigned TM>
   void dot_window(int y0, int x0, int j, int32_t* out);
   void advance_window_pointer();
   void update_window_need();
