@@ -26,22 +26,6 @@ namespace {
 constexpr unsigned kOfmapsStoreLatency = 2;  // partial-sum memory read + accumulator DSP
 constexpr unsigned kReluLatency = 1;         // ReLU + quantization register
 unsigned ceil_div(uint64_t a, uint64_t b) { return static_cast<unsigned>((a + b - 1) / b); }
-// One RegArray word of T_M = 1, 2, 4 or 8 values, as fixed-size copies.
-inline void copy_word(int16_t* dst, const int16_t* src, unsigned tm) {
-  switch (tm) {
-    case 8:
-      std::memcpy(dst, src, 16);
-      break;
-    case 4:
-      std::memcpy(dst, src, 8);
-      break;
-    case 2:
-      std::memcpy(dst, src, 4);
-      break;
-    default:
-      *dst = *src;
-  }
-}
 }  // namespace
 
 // ---- configuration ----
@@ -367,12 +351,13 @@ void CnnReconfCore::load_kernels() {
   }
 }
 
-void CnnReconfCore::take_position(int16_t* dst) {
+template <unsigned TM>
+void CnnReconfCore::take_position_tm(int16_t* dst) {
   if (cur_left_ == 0) {
     const AxisBeat& beat = in_.pop_ref();
     ++in_beats;
     const uint64_t d = beat.data[0];
-    if (ppb_ == 1) {  // T_M = 8: the beat is the position
+    if (TM == 8) {  // the beat is the position
 #if defined(__SSE2__)
       _mm_storeu_si128(reinterpret_cast<__m128i*>(dst),
                        _mm_unpacklo_epi8(_mm_cvtsi64_si128(static_cast<long long>(d)), _mm_setzero_si128()));
@@ -387,7 +372,7 @@ void CnnReconfCore::take_position(int16_t* dst) {
     cur_idx_ = 0;
   }
   // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group.
-  copy_word(dst, cur_ + cur_idx_ * tm_, tm_);
+  std::memcpy(dst, cur_ + cur_idx_ * TM, TM * sizeof(int16_t));
   ++cur_idx_;
   --cur_left_;
   if (++pos_in_frame_ == frame_) {  // a frame ends with its own (possibly partial) beat
@@ -401,7 +386,19 @@ bool CnnReconfCore::next_position(int16_t* dst) {
     in_.note_starve();
     return false;
   }
-  take_position(dst);
+  switch (tm_) {
+    case 8:
+      take_position_tm<8>(dst);
+      break;
+    case 4:
+      take_position_tm<4>(dst);
+      break;
+    case 2:
+      take_position_tm<2>(dst);
+      break;
+    default:
+      take_position_tm<1>(dst);
+  }
   return true;
 }
 
@@ -435,20 +432,7 @@ int16_t* CnnReconfCore::shift_room_tm() {
   return ra;
 }
 
-int16_t* CnnReconfCore::shift_room() {
-  switch (tm_) {
-    case 8:
-      return shift_room_tm<8>();
-    case 4:
-      return shift_room_tm<4>();
-    case 2:
-      return shift_room_tm<2>();
-    default:
-      return shift_room_tm<1>();
-  }
-}
-
-void CnnReconfCore::update_window_need() {
+inline void CnnReconfCore::update_window_need() {
   // Newest position of the window of output (wr_, wc_): its bottom-right value, or the last
   // column of the row when the window reaches into the right padding.
   const unsigned k = lp_.k, s = lp_.stride, p = lp_.pad;
@@ -457,7 +441,7 @@ void CnnReconfCore::update_window_need() {
   need_ = ws_ * frame_ + uint64_t{i} * lp_.w + j;
 }
 
-void CnnReconfCore::advance_window_pointer() {
+inline void CnnReconfCore::advance_window_pointer() {
   ++windows_issued_;
   if (++wc_ >= wo_) {
     wc_ = 0;
@@ -475,7 +459,44 @@ void CnnReconfCore::advance_window_pointer() {
   update_window_need();
 }
 
-void CnnReconfCore::issue_window(uint64_t cycle) {
+// The same masking as convmac_window over the RegArray: window row s is line K-1-s, column t
+// (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line, so a row's
+// valid columns are one contiguous range of words in both, the coefficients d = x0+K-1-j words
+// further (the right padding). A window inside the ifmap is one dot product per CE over the
+// RegArray as it stands; a border window's valid words are copied to where their coefficients
+// are, in a zeroed copy (bord_), and go through the same kernel. Each CE's total in out[n] (the
+// sums are exact in 32 bits: see cnn_reconf_dots.h).
+template <unsigned TM>
+void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
+  const int k = static_cast<int>(lp_.k), line = k * static_cast<int>(TM);
+  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  const unsigned len = ra_pad_len_;
+  const int16_t* ra = this->ra();
+  const int16_t* bank = kdot_[ws_ & 1].data();
+  const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
+  const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
+  if (s_lo == 0 && s_hi == k - 1 && t_lo == 0 && t_hi == k - 1) {  // the whole window is inside
+    ce_dots(ra, bank, out);
+    return;
+  }
+  if (s_lo > s_hi || t_lo > t_hi) {
+    std::fill_n(out, cfg_.t_n, int32_t{0});
+    return;
+  }
+  int16_t* bd = bord_.data();
+  for (unsigned i = 0; i < len; i += 16) std::memset(bd + i, 0, 16 * sizeof(int16_t));  // len: multiple of 16
+  const int d = x0 + k - 1 - j, q_lo = k - 1 - t_hi, words = t_hi - t_lo + 1;
+  for (int s = s_lo; s <= s_hi; ++s) {
+    const int l = (k - 1 - s) * line;
+    int16_t* dst = bd + l + q_lo * static_cast<int>(TM);
+    const int16_t* src = ra + l + (q_lo - d) * static_cast<int>(TM);
+    for (int q = 0; q < words; ++q) std::memcpy(dst + q * TM, src + q * TM, TM * sizeof(int16_t));
+  }
+  ce_dots(bd, bank, out);
+}
+
+template <unsigned TM>
+void CnnReconfCore::issue_window_tm(uint64_t cycle) {
   int32_t* out = &vals_[static_cast<size_t>(head_) * cfg_.t_n];
   if (!cfg_.netlist_eval && row_inside_[wr_] && col_inside_[wc_]) {
     ce_dots(ra(), kdot_[ws_ & 1].data(), out);  // one dot product over the RegArray as it stands
@@ -487,19 +508,7 @@ void CnnReconfCore::issue_window(uint64_t cycle) {
     if (cfg_.netlist_eval)
       convmac_window(y0, x0, j, ws_mg_ == mgs_ - 1 ? m_last_ : tm_, out);
     else
-      switch (tm_) {
-        case 8:
-          dot_window<8>(y0, x0, j, out);
-          break;
-        case 4:
-          dot_window<4>(y0, x0, j, out);
-          break;
-        case 2:
-          dot_window<2>(y0, x0, j, out);
-          break;
-        default:
-          dot_window<1>(y0, x0, j, out);
-      }
+      dot_window<TM>(y0, x0, j, out);
   }
   Token& t = ring_[head_];
   t.valid = true;
@@ -560,42 +569,6 @@ void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* 
   }
 }
 
-
-// The same masking as convmac_window over the RegArray: window row s is line K-1-s, column t
-// (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line, so a row's
-// valid columns are one contiguous range of words in both, the coefficients d = x0+K-1-j words
-// further (the right padding). A window inside the ifmap is one dot product per CE over the
-// RegArray as it stands; a border window's valid words are copied to where their coefficients
-// are, in a zeroed copy (bord_), and go through the same kernel. Each CE's total in out[n] (the
-// sums are exact in 32 bits: see cnn_reconf_dots.h).
-template <unsigned TM>
-void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
-  const int k = static_cast<int>(lp_.k), line = k * static_cast<int>(TM);
-  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
-  const unsigned len = ra_pad_len_;
-  const int16_t* ra = this->ra();
-  const int16_t* bank = kdot_[ws_ & 1].data();
-  const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
-  const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
-  if (s_lo == 0 && s_hi == k - 1 && t_lo == 0 && t_hi == k - 1) {  // the whole window is inside
-    ce_dots(ra, bank, out);
-    return;
-  }
-  if (s_lo > s_hi || t_lo > t_hi) {
-    std::fill_n(out, cfg_.t_n, int32_t{0});
-    return;
-  }
-  int16_t* bd = bord_.data();
-  for (unsigned i = 0; i < len; i += 16) std::memset(bd + i, 0, 16 * sizeof(int16_t));  // len: multiple of 16
-  const int d = x0 + k - 1 - j, q_lo = k - 1 - t_hi, words = t_hi - t_lo + 1;
-  for (int s = s_lo; s <= s_hi; ++s) {
-    const int l = (k - 1 - s) * line;
-    int16_t* dst = bd + l + q_lo * static_cast<int>(TM);
-    const int16_t* src = ra + l + (q_lo - d) * static_cast<int>(TM);
-    for (int q = 0; q < words; ++q) std::memcpy(dst + q * TM, src + q * TM, TM * sizeof(int16_t));
-  }
-  ce_dots(bd, bank, out);
-}
 
 void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, unsigned ng) {
   const unsigned tn = cfg_.t_n;
@@ -664,7 +637,7 @@ void CnnReconfCore::finalize(const Token& t, const int32_t* sums) {
   output_value(q, t.r, t.c, ng);
 }
 
-void CnnReconfCore::pipeline_exit(uint64_t cycle) {
+inline void CnnReconfCore::pipeline_exit(uint64_t cycle) {
   // The window issued lat_cm_ + lat_tail_ advances ago leaves the Ofmaps store and ReLU; the
   // first window's ConvMAC outputs reach the final chain lat_cm_ advances after it was issued.
   Token& t = ring_[head_];
@@ -683,6 +656,20 @@ void CnnReconfCore::tick(uint64_t cycle) {
     if (start_pending_) begin_layer(cycle);
     if (!busy_) return;
   }
+  switch (tm_) {  // the layer's RegArray word: T_M values
+    case 8:
+      return tick_tm<8>(cycle);
+    case 4:
+      return tick_tm<4>(cycle);
+    case 2:
+      return tick_tm<2>(cycle);
+    default:
+      return tick_tm<1>(cycle);
+  }
+}
+
+template <unsigned TM>
+void CnnReconfCore::tick_tm(uint64_t cycle) {
   ++busy_cycles;
   // The Kernels store has its own port; it is not behind the clock enable. Bank kl_step_ % 2 is
   // free once every window of step kl_step_ - 2 has left the buffer.
@@ -713,7 +700,7 @@ void CnnReconfCore::tick(uint64_t cycle) {
     // WindowValid: the RegArray holds the newest value of the next window.
     if (shifted_ > 0 && shifted_ - 1 == need_) {
       if (kbank_full_[ws_ & 1]) {
-        issue_window(cycle);
+        issue_window_tm<TM>(cycle);
         issued = true;
       } else {
         wait = true;  // the window stays in the RegArray until its weights are in
@@ -723,7 +710,7 @@ void CnnReconfCore::tick(uint64_t cycle) {
     if (!wait && windows_issued_ < windows_total_ && shifted_ <= need_) {
       if (shifted_ < positions_) {
         if (cur_left_ > 0 || in_.can_pop()) {
-          take_position(shift_room());  // the new position enters word 0 of line 0
+          take_position_tm<TM>(shift_room_tm<TM>());  // the new position enters word 0 of line 0
           shifted = true;
         } else {
           in_.note_starve();
@@ -732,7 +719,7 @@ void CnnReconfCore::tick(uint64_t cycle) {
         }
       } else {
         static const int16_t kZero[8] = {};
-        copy_word(shift_room(), kZero, tm_);  // after the last frame: padding rows enter without input
+        std::memcpy(shift_room_tm<TM>(), kZero, TM * sizeof(int16_t));  // after the last frame: padding rows enter without input
         shifted = true;
       }
     }

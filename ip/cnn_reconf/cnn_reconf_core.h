@@ -164,16 +164,20 @@ class CnnReconfCore final : public Tickable {
 
   void begin_layer(uint64_t cycle);
   void load_kernels();
+  // One cycle of a running layer whose T_M is TM.
+  template <unsigned TM>
+  void tick_tm(uint64_t cycle);
   // Ifmap unpacker: the next position's T_M values into dst, when a beat is there or a packed
-  // beat has positions left (take_position: the caller checked).
-  void take_position(int16_t* dst);
+  // beat has positions left (take_position_tm: the caller checked).
+  template <unsigned TM>
+  void take_position_tm(int16_t* dst);
   bool next_position(int16_t* dst);  // false (a starve) when no beat is available
   // Shifts the RegArray and the Line Shift Buffer by one position and returns word 0 of line 0,
   // where the new position's T_M values go.
-  int16_t* shift_room();
   template <unsigned TM>
   int16_t* shift_room_tm();
-  void issue_window(uint64_t cycle);
+  template <unsigned TM>
+  void issue_window_tm(uint64_t cycle);
   // Calls f(s, t, src) for each window position (row s, column t) inside the ifmap; src points
   // at that position's T_M ifmap words in the RegArray.
   template <class F>
