@@ -734,7 +734,7 @@ void CnnReconfCore::tick_tm(uint64_t cycle) {
     if (shifted_ < positions_ && next_position(pos)) ++shifted_;  // unused tail of the last frame
     ++drain_cycles;
   }
-  head_ = head_ + 1 == ring_.size() ? 0 : head_ + 1;
+  head_ = head_ + 1 == lat_cm_ + lat_tail_ ? 0 : head_ + 1;  // the ring's slots
   ++advances_;
 }
 

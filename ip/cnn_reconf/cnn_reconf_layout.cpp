@@ -44,6 +44,14 @@ AxisBeat kernel_beat(const std::vector<int8_t>& kern, const CnnReconfLayer& l,
   b.keep = 0;
   // Byte q*8 + i of the block is ofmap n, (s, t) = st, ifmap m: n and rem = st*T_M + m step on.
   unsigned n = q * 8 / len, rem = q * 8 % len;
+  if (tm == 8) {  // the beat is the eight ifmaps of one (n, s, t): the coefficients K*K apart
+    const unsigned j0 = mg * tm, mv = j0 < l.m ? std::min(tm, l.m - j0) : 0u;
+    const int8_t* src = kern.data() + (static_cast<size_t>(ng * t_n + n) * l.m + j0) * kk + (rem >> tm_log);
+    for (unsigned m = 0; m < mv; ++m) b.data[0] |= uint64_t{static_cast<uint8_t>(src[m * kk])} << (8 * m);
+    b.keep = 0xFF;
+    b.last = q + 1 == (block + 7) / 8;
+    return b;
+  }
   for (unsigned i = 0; i < 8 && q * 8 + i < block; ++i) {
     const unsigned st = rem >> tm_log, m = rem & (tm - 1);
     const unsigned o = ng * t_n + n, j = mg * tm + m;

@@ -10,6 +10,7 @@
 #include "ip/cnn_reconf/cnn_reconf_convmac.h"
 #include "ip/cnn_reconf/cnn_reconf_core.h"
 #include "ip/cnn_reconf/cnn_reconf_dots.h"
+#include "ip/cnn_reconf/cnn_reconf_layout.h"
 
 using namespace zvp;
 namespace crl = zvp::cnn_reconf;
@@ -187,4 +188,39 @@ TEST(CnnReconfStructure, PairedCeDotKernelsAgreeWithThePlainKernel) {
     }
   if (shapes == 0) GTEST_SKIP() << "no paired kernel on this host (no AVX-512 VNNI)";
   EXPECT_EQ(shapes, crl::kPairedMaxLen / 16 * 4);  // every even T_N and length
+}
+
+// The weight beats carry each step's block in (n, s, t, m) order, m fastest, ifmaps beyond M as
+// zeros, the last beat zero filled (cnn_reconf_layout.h): every kernel size (T_M 8, 4, 2), a
+// partial last ifmap group and T_N = 2 and 8, against the block built byte by byte.
+TEST(CnnReconfStructure, KernelBeatsFollowTheBlockOrder) {
+  std::mt19937 rng(5);
+  for (unsigned k = 1; k <= 7; ++k)
+    for (unsigned tn : {2u, 8u})
+      for (unsigned m : {3u, 8u, 13u}) {
+        CnnReconfConfig c;
+        c.t_n = tn;
+        CnnReconfLayer l;
+        l.m = m, l.n = 2 * tn, l.k = k, l.pad = 0;
+        const unsigned tm = l.tm(c), kk = k * k, len = tn * tm * kk, beats = crl::kernel_step_beats(l, c);
+        ASSERT_EQ(beats, (len + 7) / 8);
+        std::vector<int8_t> kern(size_t{l.n} * m * kk);
+        for (auto& x : kern) x = static_cast<int8_t>(rng());
+        for (unsigned ng = 0; ng < l.n / tn; ++ng)
+          for (unsigned mg = 0; mg < l.m_groups(c); ++mg)
+            for (unsigned q = 0; q < beats; ++q) {
+              const AxisBeat b = crl::kernel_beat(kern, l, c, mg, ng, q);
+              uint64_t want = 0, keep = 0;
+              for (unsigned i = 0; i < 8 && q * 8 + i < len; ++i) {
+                const unsigned x = q * 8 + i, n = x / (tm * kk), st = x % (tm * kk) / tm, mm = x % tm;
+                const unsigned o = ng * tn + n, j = mg * tm + mm;
+                const int8_t v = j < m ? kern[(size_t{o} * m + j) * kk + st] : int8_t{0};
+                want |= uint64_t{static_cast<uint8_t>(v)} << (8 * i);
+                keep |= 1ull << i;
+              }
+              EXPECT_EQ(b.data[0], want) << "K " << k << " T_N " << tn << " M " << m << " beat " << q;
+              EXPECT_EQ(b.keep, keep) << "K " << k << " beat " << q;
+              EXPECT_EQ(b.last, q + 1 == beats) << "K " << k << " beat " << q;
+            }
+      }
 }
