@@ -26,6 +26,28 @@ namespace {
 constexpr unsigned kOfmapsStoreLatency = 2;  // partial-sum memory read + accumulator DSP
 constexpr unsigned kReluLatency = 1;         // ReLU + quantization register
 unsigned ceil_div(uint64_t a, uint64_t b) { return static_cast<unsigned>((a + b - 1) / b); }
+// n bytes (n >= 2, even) of distinct buffers as fixed-size moves, the last one ending at n
+// (it may overlap the one before).
+inline void copy_small(int16_t* dst, const int16_t* src, size_t n) {
+  char* d = reinterpret_cast<char*>(dst);
+  const char* s = reinterpret_cast<const char*>(src);
+  auto mv = [&](size_t at, auto chunk) { std::memcpy(d + at, s + at, sizeof chunk); };
+  struct B16 {
+    char b[16];
+  };
+  if (n >= 16) {
+    for (size_t at = 0; at + 16 < n; at += 16) mv(at, B16{});
+    mv(n - 16, B16{});
+  } else if (n >= 8) {
+    mv(0, uint64_t{});
+    mv(n - 8, uint64_t{});
+  } else if (n >= 4) {
+    mv(0, uint32_t{});
+    mv(n - 4, uint32_t{});
+  } else {
+    mv(0, uint16_t{});
+  }
+}
 }  // namespace
 
 // ---- configuration ----
@@ -490,7 +512,7 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
     const int l = (k - 1 - s) * line;
     int16_t* dst = bd + l + q_lo * static_cast<int>(TM);
     const int16_t* src = ra + l + (q_lo - d) * static_cast<int>(TM);
-    for (int q = 0; q < words; ++q) std::memcpy(dst + q * TM, src + q * TM, TM * sizeof(int16_t));
+    copy_small(dst, src, static_cast<size_t>(words) * TM * sizeof(int16_t));
   }
   ce_dots(bd, bank, out);
 }
@@ -600,31 +622,57 @@ void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, uns
   out_valid_ = true;
 }
 
+#if defined(__SSE2__)
+// T_N = 2, 4 or 8 totals in at most two 4-lane vectors; ReLU, shift and clamp by saturating packs
+// (x <= 0 -> 0, above 255 -> 255).
+template <unsigned TN>
+void CnnReconfCore::finalize_tn(const Token& t, const int32_t* sums) {
+  static_assert(TN == 2 || TN == 4 || TN == 8, "T_N of the vector path");
+  auto load = [](const int32_t* p) {
+    return TN == 2 ? _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))
+                   : _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  };
+  auto store = [](int32_t* p, __m128i v) {
+    if (TN == 2)
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(p), v);
+    else
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v);
+  };
+  int32_t* mem = &ofm_[(static_cast<size_t>(t.r) * wo_ + t.c) * TN];
+  __m128i lo = load(sums), hi = TN == 8 ? load(sums + 4) : _mm_setzero_si128();
+  if (t.mg != 0) {
+    lo = _mm_add_epi32(lo, load(mem));
+    if (TN == 8) hi = _mm_add_epi32(hi, load(mem + 4));
+  }
+  if (t.mg + 1 < mgs_) {
+    store(mem, lo);
+    if (TN == 8) store(mem + 4, hi);
+    return;
+  }
+  const __m128i sh = _mm_cvtsi32_si128(static_cast<int>(lp_.shift));
+  const __m128i q16 = _mm_packs_epi32(_mm_sra_epi32(lo, sh), _mm_sra_epi32(hi, sh));
+  alignas(16) uint8_t q[16];
+  _mm_store_si128(reinterpret_cast<__m128i*>(q), _mm_packus_epi16(q16, q16));
+  output_value(q, t.r, t.c, t.ng);
+}
+#endif
+
 void CnnReconfCore::finalize(const Token& t, const int32_t* sums) {
   // Ofmaps store: pixel-wise accumulation over the ifmap groups; the last group goes on to ReLU.
   const unsigned tn = cfg_.t_n, mg = t.mg, ng = t.ng;
-  int32_t* mem = &ofm_[(static_cast<size_t>(t.r) * wo_ + t.c) * tn];
 #if defined(__SSE2__)
-  if (tn == 8) {  // two 4-lane vectors; ReLU, shift and clamp by saturating packs (x <= 0 -> 0)
-    __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sums));
-    __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(sums + 4));
-    if (mg != 0) {
-      lo = _mm_add_epi32(lo, _mm_loadu_si128(reinterpret_cast<const __m128i*>(mem)));
-      hi = _mm_add_epi32(hi, _mm_loadu_si128(reinterpret_cast<const __m128i*>(mem + 4)));
-    }
-    if (mg + 1 < mgs_) {
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(mem), lo);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(mem + 4), hi);
-      return;
-    }
-    const __m128i sh = _mm_cvtsi32_si128(static_cast<int>(lp_.shift));
-    const __m128i q16 = _mm_packs_epi32(_mm_sra_epi32(lo, sh), _mm_sra_epi32(hi, sh));
-    alignas(16) uint8_t q[16];
-    _mm_store_si128(reinterpret_cast<__m128i*>(q), _mm_packus_epi16(q16, q16));
-    output_value(q, t.r, t.c, ng);
-    return;
+  switch (tn) {
+    case 8:
+      return finalize_tn<8>(t, sums);
+    case 4:
+      return finalize_tn<4>(t, sums);
+    case 2:
+      return finalize_tn<2>(t, sums);
+    default:
+      break;
   }
 #endif
+  int32_t* mem = &ofm_[(static_cast<size_t>(t.r) * wo_ + t.c) * tn];
   if (mg == 0) {
     std::memcpy(mem, sums, sizeof(int32_t) * tn);
   } else {

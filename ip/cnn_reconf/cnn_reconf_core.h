@@ -191,6 +191,8 @@ class CnnReconfCore final : public Tickable {
   void update_window_need();
   void pipeline_exit(uint64_t cycle);
   void finalize(const Token& t, const int32_t* sums);
+  template <unsigned TN>
+  void finalize_tn(const Token& t, const int32_t* sums);
   void output_value(const uint8_t* v, unsigned r, unsigned c, unsigned ng);
 
   CnnReconfConfig cfg_;

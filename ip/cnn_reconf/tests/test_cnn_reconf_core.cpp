@@ -191,6 +191,15 @@ TEST(CnnReconfCore, TwoCesBitExact) {
   expect_bit_exact(cfg, make(8, 6, 12, 12, 3, 1, 1, false, shift_for(8, 3), 71));
 }
 
+// An odd T_N (3) has no paired CE kernel and no vector finish: the plain paths, bit-exact too,
+// with several ifmap groups and border windows of every kind.
+TEST(CnnReconfCore, OddCeCountBitExact) {
+  CnnReconfConfig cfg;
+  cfg.t_n = 3;
+  expect_bit_exact(cfg, make(20, 6, 10, 11, 3, 1, 1, false, shift_for(20, 3), 73));
+  expect_bit_exact(cfg, make(7, 9, 9, 9, 5, 2, 2, true, shift_for(7, 5), 74));
+}
+
 // T_M per kernel size from the config: the CE holds the ConvMACs of the largest need and every
 // pattern packs its own T_M positions per beat; results stay bit-exact for every kernel size,
 // stride, padding and pooling, with the DSP netlists and with the dot products.
