@@ -281,18 +281,20 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
   // Dot-product banks in RegArray order: coefficient (s, t, m) at line K-1-s, word K-1-t.
   ra_len_ = len;
   ra_pad_len_ = (len + 15) / 16 * 16;
-  // The host's paired kernel for this shape takes its coefficients in the paired layout.
-  dots_paired_ = cr::ce_dots_paired_for(ra_pad_len_, cfg_.t_n);
+  // The host's byte kernel for this shape takes its coefficients as int8 in the quad layout.
+  dots_bytes_ = cr::ce_dots_bytes_for(ra_pad_len_, cfg_.t_n);
   kdot_dest_.assign(k_block_bytes_, 0);
   kdot_m_.assign(k_block_bytes_, 0);
   for (unsigned b = 0; b < k_block_bytes_; ++b) {
     const unsigned n = b / len, rem = b % len, st = rem / tm_, m = rem % tm_, s = st / l.k, t = st % l.k;
     const unsigned i = ((l.k - 1 - s) * l.k + (l.k - 1 - t)) * tm_ + m;
-    kdot_dest_[b] = static_cast<uint16_t>(dots_paired_ ? cr::paired_index(n, i, cfg_.t_n) : n * ra_pad_len_ + i);
+    kdot_dest_[b] = static_cast<uint16_t>(dots_bytes_ ? cr::quad_index(n, i, cfg_.t_n) : n * ra_pad_len_ + i);
     kdot_m_[b] = static_cast<uint8_t>(m);
   }
-  for (auto& bank : kdot_)
-    bank.assign(dots_paired_ ? cr::paired_size(ra_pad_len_, cfg_.t_n) : size_t{cfg_.t_n} * ra_pad_len_, 0);
+  for (unsigned i = 0; i < 2; ++i) {
+    kdot_[i].assign(dots_bytes_ ? 0 : size_t{cfg_.t_n} * ra_pad_len_, 0);
+    kbytes_[i].assign(dots_bytes_ ? cr::quad_size(ra_pad_len_, cfg_.t_n) : 0, 0);
+  }
   bord_.assign(ra_pad_len_, 0);
   for (auto& bank : kbank_) std::fill(bank.begin(), bank.end(), int16_t{0});
   kbank_full_[0] = kbank_full_[1] = false;
@@ -356,14 +358,17 @@ void CnnReconfCore::load_kernels() {
   const AxisBeat& b = kin_.pop_ref();
   ++kernel_beats;
   int16_t* dst = kbank_[bank].data();
-  int16_t* dot = kdot_[bank].data();
   const unsigned n = std::min(8u, k_block_bytes_ - kl_bytes_);
   // Ifmaps beyond M in the last group read as zero: their coefficients count as zero.
   const unsigned mv = kl_step_ % mgs_ == mgs_ - 1 ? m_last_ : tm_;
   for (unsigned i = 0; i < n; ++i) {
     const int16_t v = static_cast<int8_t>(b.data[0] >> (8 * i));
     dst[kdest_[kl_bytes_ + i]] = v;
-    dot[kdot_dest_[kl_bytes_ + i]] = kdot_m_[kl_bytes_ + i] < mv ? v : int16_t{0};
+    const int16_t c = kdot_m_[kl_bytes_ + i] < mv ? v : int16_t{0};
+    if (dots_bytes_)
+      kbytes_[bank][kdot_dest_[kl_bytes_ + i]] = static_cast<int8_t>(c);
+    else
+      kdot_[bank][kdot_dest_[kl_bytes_ + i]] = c;
   }
   kl_bytes_ += 8;
   if (kl_bytes_ >= k_block_bytes_) {
@@ -494,7 +499,7 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
   const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
   const unsigned len = ra_pad_len_;
   const int16_t* ra = this->ra();
-  const int16_t* bank = kdot_[ws_ & 1].data();
+  const unsigned bank = ws_ & 1;
   const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
   const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
   if (s_lo == 0 && s_hi == k - 1 && t_lo == 0 && t_hi == k - 1) {  // the whole window is inside
@@ -521,7 +526,7 @@ template <unsigned TM>
 void CnnReconfCore::issue_window_tm(uint64_t cycle) {
   int32_t* out = &vals_[static_cast<size_t>(head_) * cfg_.t_n];
   if (!cfg_.netlist_eval && row_inside_[wr_] && col_inside_[wc_]) {
-    ce_dots(ra(), kdot_[ws_ & 1].data(), out);  // one dot product over the RegArray as it stands
+    ce_dots(ra(), ws_ & 1, out);  // one dot product over the RegArray as it stands
   } else {
     const int st = static_cast<int>(lp_.stride), pd = static_cast<int>(lp_.pad);
     const int w = static_cast<int>(lp_.w);

@@ -251,17 +251,17 @@ class CnnReconfCore final : public Tickable {
   std::vector<uint16_t> kdot_dest_;  // byte of the stream block -> kdot_ index
   std::vector<uint8_t> kdot_m_;      // byte of the stream block -> its ifmap m in the group
   std::vector<int16_t> bord_;        // a border window's valid words, zeros elsewhere (ra_pad_len_)
-  // The T_N CE totals of the window values `win` (ra_pad_len_) with the coefficients `bank`: the
-  // paired kernel of the layer's shape when the host has one (banks in its layout), else the
+  std::vector<int8_t> kbytes_[2];    // the same banks for the byte kernel: int8, quad layout
+  // The T_N CE totals of the window values `win` (ra_pad_len_) with the coefficients of `bank`:
+  // the byte kernel of the layer's shape when the host has one (banks in its layout), else the
   // padded kernel on the plain layout.
-  cnn_reconf::CePairedFn dots_paired_ = nullptr;
-  void ce_dots(const int16_t* win, const int16_t* bank, int32_t* out) const {
-    if (dots_paired_)
-      dots_paired_(win, bank, out);
+  cnn_reconf::CeBytesFn dots_bytes_ = nullptr;
+  void ce_dots(const int16_t* win, unsigned bank, int32_t* out) const {
+    if (dots_bytes_)
+      dots_bytes_(win, kbytes_[bank].data(), out);
     else
-      cnn_reconf::ce_dots_padded(win, bank, ra_pad_len_, ra_pad_len_, cfg_.t_n, out);
+      cnn_reconf::ce_dots_padded(win, kdot_[bank].data(), ra_pad_len_, ra_pad_len_, cfg_.t_n, out);
   }
-
   // Pipeline: ConvMAC stage (lat_cm_) then final chain + Ofmaps store + ReLU (lat_tail_). Both
   // advance together, so a window is one token in a ring of lat_cm_ + lat_tail_ slots with the
   // T_N CE totals (the final chain's sum of the ConvMAC outputs).

@@ -120,40 +120,44 @@ __attribute__((target("avx2"))) void ce_dots_padded_avx2(const int16_t* win, con
 }
 #undef ZVP_TN_SWITCH
 #undef ZVP_ACC_ALL
-// The paired layout (cnn_reconf_dots.h): B blocks of 16 values, P CE pairs. Two sets of
-// accumulators (even and odd blocks) halve the multiply-add chains; the reduction folds the
-// 128-bit lanes of each CE, then the four values left per lane.
-template <unsigned B, unsigned P>
-__attribute__((target("avx512f,avx512bw,avx512vl,avx512vnni"))) void paired_avx512(const int16_t* win,
-                                                                                  const int16_t* coef,
-                                                                                  int32_t* out) {
-  __m512i a[2][4];
+// The quad layout (cnn_reconf_dots.h): B blocks of 16 values; the window's int16 bytes narrowed
+// to bytes, broadcast to the four 128-bit lanes, and multiplied with four CEs' coefficients at
+// once (vpdpbusd: unsigned window byte x signed coefficient, four products per lane, no
+// saturation). Two sets of accumulators (even and odd blocks) halve the chains; with one CE per
+// 128-bit lane, the reduction is the last two folds of the 16-bit kernels'.
+template <unsigned B, unsigned TN>
+__attribute__((target("avx512f,avx512bw,avx512vl,avx512vnni"))) void bytes_avx512(const int16_t* win,
+                                                                                 const int8_t* coef,
+                                                                                 int32_t* out) {
+  constexpr unsigned Q = (TN + 3) / 4;
+  __m512i a[2][2];
   for (unsigned h = 0; h < 2; ++h)
-    for (unsigned p = 0; p < 4; ++p) a[h][p] = _mm512_setzero_si512();
+    for (unsigned g = 0; g < 2; ++g) a[h][g] = _mm512_setzero_si512();
 #pragma GCC unroll 8
   for (unsigned b = 0; b < B; ++b) {
-    const __m512i w = _mm512_broadcast_i64x4(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(win + 16 * b)));
-#pragma GCC unroll 4
-    for (unsigned p = 0; p < P; ++p)
-      a[b & 1][p] = _mm512_dpwssd_epi32(a[b & 1][p], w, _mm512_loadu_si512(coef + (b * P + p) * 32));
+    const __m128i wb = _mm256_cvtepi16_epi8(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(win + 16 * b)));
+    const __m512i w = _mm512_broadcast_i32x4(wb);
+#pragma GCC unroll 2
+    for (unsigned g = 0; g < Q; ++g)
+      a[b & 1][g] = _mm512_dpbusd_epi32(a[b & 1][g], w, _mm512_loadu_si512(coef + (b * Q + g) * 64));
   }
-  __m512i c[4];
-  for (unsigned p = 0; p < 4; ++p) c[p] = B > 1 ? _mm512_add_epi32(a[0][p], a[1][p]) : a[0][p];
-  // Pair p: lanes 0-1 CE 2p, lanes 2-3 CE 2p+1 -> one 128-bit lane per CE (CEs 0-3, 4-7).
-  const __m512i s0 = _mm512_add_epi32(_mm512_shuffle_i64x2(c[0], c[1], 0x88), _mm512_shuffle_i64x2(c[0], c[1], 0xDD));
-  const __m512i s1 = _mm512_add_epi32(_mm512_shuffle_i64x2(c[2], c[3], 0x88), _mm512_shuffle_i64x2(c[2], c[3], 0xDD));
-  // Per lane k: CE k in element 0, CE 4+k in element 1.
+  // CE 4g+k in 128-bit lane k of quad g: per lane k, CE k in element 0 and CE 4+k in element 1.
+  const __m512i s0 = B > 1 ? _mm512_add_epi32(a[0][0], a[1][0]) : a[0][0];
+  const __m512i s1 = B > 1 ? _mm512_add_epi32(a[0][1], a[1][1]) : a[0][1];
   const __m512i t = _mm512_add_epi32(_mm512_unpacklo_epi32(s0, s1), _mm512_unpackhi_epi32(s0, s1));
   const __m512i u = _mm512_add_epi32(t, _mm512_shuffle_epi32(t, _MM_PERM_BADC));
   const __m512i r = _mm512_permutexvar_epi32(_mm512_setr_epi32(0, 4, 8, 12, 1, 5, 9, 13, 0, 0, 0, 0, 0, 0, 0, 0), u);
-  _mm512_mask_storeu_epi32(out, static_cast<__mmask16>((1u << (2 * P)) - 1), r);
+  if (TN == 8)
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), _mm512_castsi512_si256(r));
+  else
+    _mm512_mask_storeu_epi32(out, static_cast<__mmask16>((1u << TN) - 1), r);
 }
-// Kernels by blocks (1..7) and pairs (1..4), for an even T_N (an odd one runs the plain kernel).
+// Kernels by blocks (1..7) and T_N (1..8).
 template <unsigned B>
-constexpr CePairedFn paired_row[4] = {paired_avx512<B, 1>, paired_avx512<B, 2>, paired_avx512<B, 3>,
-                                      paired_avx512<B, 4>};
-constexpr const CePairedFn* paired_table[7] = {paired_row<1>, paired_row<2>, paired_row<3>, paired_row<4>,
-                                               paired_row<5>, paired_row<6>, paired_row<7>};
+constexpr CeBytesFn bytes_row[8] = {bytes_avx512<B, 1>, bytes_avx512<B, 2>, bytes_avx512<B, 3>, bytes_avx512<B, 4>,
+                                    bytes_avx512<B, 5>, bytes_avx512<B, 6>, bytes_avx512<B, 7>, bytes_avx512<B, 8>};
+constexpr const CeBytesFn* bytes_table[7] = {bytes_row<1>, bytes_row<2>, bytes_row<3>, bytes_row<4>,
+                                             bytes_row<5>, bytes_row<6>, bytes_row<7>};
 #pragma GCC diagnostic pop
 CeDotsFn pick_ce_dots_padded() {
   __builtin_cpu_init();
@@ -168,13 +172,13 @@ CeDotsFn pick_ce_dots_padded() { return ce_dots_padded_generic; }
 
 const CeDotsFn ce_dots_padded = pick_ce_dots_padded();
 
-CePairedFn ce_dots_paired_for(size_t len, unsigned tn) {
+CeBytesFn ce_dots_bytes_for(size_t len, unsigned tn) {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
   static const bool vnni = (__builtin_cpu_init(), __builtin_cpu_supports("avx512bw") &&
                                                       __builtin_cpu_supports("avx512vl") &&
                                                       __builtin_cpu_supports("avx512vnni"));
-  if (!vnni || len == 0 || len % 16 || len > kPairedMaxLen || tn < 1 || tn > 8 || tn % 2) return nullptr;
-  return paired_table[len / 16 - 1][tn / 2 - 1];
+  if (!vnni || len == 0 || len % 16 || len > kBytesMaxLen || tn < 1 || tn > 8) return nullptr;
+  return bytes_table[len / 16 - 1][tn - 1];
 #else
   (void)len;
   (void)tn;

@@ -21,22 +21,24 @@ struct CeDotsKernel {
 };
 std::vector<CeDotsKernel> ce_dots_padded_kernels();
 
-// The paired coefficient layout of the fast kernel: the coefficients of CEs 2p and 2p+1 for the
-// values 16b .. 16b+15 lie side by side in block (b, p), at (b * pairs + p) * 32 with
-// pairs = ceil(tn/2) (CE tn of an odd tn reads zeros). Sixteen window values are then one
-// broadcast against every CE pair, and each 32-bit lane of the sums belongs to one CE: the
-// T_N totals come out of four accumulators instead of T_N.
-inline size_t paired_pairs(unsigned tn) { return (tn + 1) / 2; }
-inline size_t paired_index(unsigned n, size_t i, unsigned tn) {
-  return ((i / 16) * paired_pairs(tn) + n / 2) * 32 + (n % 2) * 16 + i % 16;
+// The byte kernel (AVX-512 VNNI, four byte products per 32-bit lane): the window's values are
+// bytes (0..255, one per int16 as the RegArray holds the ifmap bytes), the coefficients int8 in
+// the quad layout: the coefficients of CEs 4g .. 4g+3 for the values 16b .. 16b+15 lie side by
+// side in block (b, g), at (b * quads + g) * 64 with quads = ceil(tn/4) (CEs beyond tn read
+// zeros). Sixteen window bytes are one broadcast against four CEs, and each 128-bit lane of the
+// sums belongs to one CE.
+inline size_t quad_quads(unsigned tn) { return (tn + 3) / 4; }
+inline size_t quad_index(unsigned n, size_t i, unsigned tn) {
+  return ((i / 16) * quad_quads(tn) + n / 4) * 64 + (n % 4) * 16 + i % 16;
 }
-inline size_t paired_size(size_t len, unsigned tn) { return len / 16 * paired_pairs(tn) * 32; }
-// out[n] = sum of win[i] * c[n][i], i < len, with c in the paired layout; one kernel per (len, tn).
-using CePairedFn = void (*)(const int16_t* win, const int16_t* coef, int32_t* out);
-// The paired kernel of len (a multiple of 16, at most kPairedMaxLen) and an even tn (2..8), or
-// nullptr when the host has no AVX-512 VNNI or for other shapes: then ce_dots_padded on the plain
-// layout is the kernel.
-constexpr size_t kPairedMaxLen = 112;
-CePairedFn ce_dots_paired_for(size_t len, unsigned tn);
+inline size_t quad_size(size_t len, unsigned tn) { return len / 16 * quad_quads(tn) * 64; }
+// out[n] = sum of win[i] * c[n][i], i < len, with win[i] in 0..255 and c in the quad layout; one
+// kernel per (len, tn).
+using CeBytesFn = void (*)(const int16_t* win, const int8_t* coef, int32_t* out);
+// The byte kernel of len (a multiple of 16, at most kBytesMaxLen) and tn (1..8), or nullptr when
+// the host has no AVX-512 VNNI or the shape is larger: then ce_dots_padded on the plain layout is
+// the kernel.
+constexpr size_t kBytesMaxLen = 112;
+CeBytesFn ce_dots_bytes_for(size_t len, unsigned tn);
 
 }  // namespace zvp::cnn_reconf

@@ -191,8 +191,8 @@ TEST(CnnReconfCore, TwoCesBitExact) {
   expect_bit_exact(cfg, make(8, 6, 12, 12, 3, 1, 1, false, shift_for(8, 3), 71));
 }
 
-// An odd T_N (3) has no paired CE kernel and no vector finish: the plain paths, bit-exact too,
-// with several ifmap groups and border windows of every kind.
+// An odd T_N (3) has no vector finish: the plain path, bit-exact too, with several ifmap groups
+// and border windows of every kind.
 TEST(CnnReconfCore, OddCeCountBitExact) {
   CnnReconfConfig cfg;
   cfg.t_n = 3;

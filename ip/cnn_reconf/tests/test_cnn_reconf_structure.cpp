@@ -160,34 +160,37 @@ TEST(CnnReconfStructure, CeDotKernelsAgree) {
   }
 }
 
-// The paired kernels (coefficients of two CEs side by side) give the portable kernel's totals on
-// the plain layout, for every shape they exist for, and write T_N totals only.
-TEST(CnnReconfStructure, PairedCeDotKernelsAgreeWithThePlainKernel) {
+// The byte kernels (window bytes against int8 coefficients of four CEs side by side) give the
+// portable kernel's totals on the plain layout, for every shape, extreme values included, and
+// write T_N totals only.
+TEST(CnnReconfStructure, ByteCeDotKernelsAgreeWithThePlainKernel) {
   std::mt19937 rng(11);
-  std::uniform_int_distribution<int> v(-128, 127);
+  std::uniform_int_distribution<int> byte(0, 255), coefv(-128, 127);
   const auto plain = crl::ce_dots_padded_kernels().front();
   unsigned shapes = 0;
-  for (size_t len = 16; len <= crl::kPairedMaxLen; len += 16)
+  for (size_t len = 16; len <= crl::kBytesMaxLen; len += 16)
     for (unsigned tn = 1; tn <= 8; ++tn) {
-      const crl::CePairedFn fn = crl::ce_dots_paired_for(len, tn);
+      const crl::CeBytesFn fn = crl::ce_dots_bytes_for(len, tn);
       if (!fn) continue;
       ++shapes;
-      for (unsigned rep = 0; rep < 3; ++rep) {
-        std::vector<int16_t> win(len), coef(tn * len), paired(crl::paired_size(len, tn), 0);
-        for (auto& x : win) x = static_cast<int16_t>(rep == 0 ? 255 : v(rng));  // 8-bit ifmap values
-        for (auto& x : coef) x = static_cast<int16_t>(rep == 0 ? -128 : v(rng));
+      for (unsigned rep = 0; rep < 4; ++rep) {
+        std::vector<int16_t> win(len), coef(tn * len);
+        std::vector<int8_t> quad(crl::quad_size(len, tn), 0);
+        // rep 0 and 1: the largest sums of either sign (255 x -128 and 255 x 127 everywhere).
+        for (auto& x : win) x = static_cast<int16_t>(rep < 2 ? 255 : byte(rng));
+        for (auto& x : coef) x = static_cast<int16_t>(rep == 0 ? -128 : rep == 1 ? 127 : coefv(rng));
         for (unsigned n = 0; n < tn; ++n)
-          for (size_t i = 0; i < len; ++i) paired[crl::paired_index(n, i, tn)] = coef[n * len + i];
+          for (size_t i = 0; i < len; ++i) quad[crl::quad_index(n, i, tn)] = static_cast<int8_t>(coef[n * len + i]);
         int32_t want[8], got[9];
         plain.fn(win.data(), coef.data(), len, len, tn, want);
         std::fill(std::begin(got), std::end(got), 12345);
-        fn(win.data(), paired.data(), got);
+        fn(win.data(), quad.data(), got);
         for (unsigned n = 0; n < tn; ++n) EXPECT_EQ(got[n], want[n]) << "len " << len << " tn " << tn << " CE " << n;
         EXPECT_EQ(got[tn], 12345) << "wrote past T_N = " << tn;
       }
     }
-  if (shapes == 0) GTEST_SKIP() << "no paired kernel on this host (no AVX-512 VNNI)";
-  EXPECT_EQ(shapes, crl::kPairedMaxLen / 16 * 4);  // every even T_N and length
+  if (shapes == 0) GTEST_SKIP() << "no byte kernel on this host (no AVX-512 VNNI)";
+  EXPECT_EQ(shapes, crl::kBytesMaxLen / 16 * 8);  // every T_N and length
 }
 
 // The weight beats carry each step's block in (n, s, t, m) order, m fastest, ifmaps beyond M as
