@@ -282,7 +282,7 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
   ra_len_ = len;
   ra_pad_len_ = (len + 15) / 16 * 16;
   // The host's byte kernel for this shape takes its coefficients as int8 in the quad layout.
-  dots_bytes_ = cr::ce_dots_bytes_for(ra_pad_len_, cfg_.t_n);
+  dots_bytes_ = cfg_.plain_dots ? nullptr : cr::ce_dots_bytes_for(ra_pad_len_, cfg_.t_n);
   kdot_dest_.assign(k_block_bytes_, 0);
   kdot_m_.assign(k_block_bytes_, 0);
   for (unsigned b = 0; b < k_block_bytes_; ++b) {
@@ -361,14 +361,19 @@ void CnnReconfCore::load_kernels() {
   const unsigned n = std::min(8u, k_block_bytes_ - kl_bytes_);
   // Ifmaps beyond M in the last group read as zero: their coefficients count as zero.
   const unsigned mv = kl_step_ % mgs_ == mgs_ - 1 ? m_last_ : tm_;
-  for (unsigned i = 0; i < n; ++i) {
-    const int16_t v = static_cast<int8_t>(b.data[0] >> (8 * i));
-    dst[kdest_[kl_bytes_ + i]] = v;
-    const int16_t c = kdot_m_[kl_bytes_ + i] < mv ? v : int16_t{0};
-    if (dots_bytes_)
-      kbytes_[bank][kdot_dest_[kl_bytes_ + i]] = static_cast<int8_t>(c);
-    else
-      kdot_[bank][kdot_dest_[kl_bytes_ + i]] = c;
+  // Only the evaluation in use reads its bank: the ConvMAC slots (netlist_eval) or the dot
+  // products' coefficients (int8 for the byte kernel).
+  const uint64_t d = b.data[0];
+  const uint16_t* kd = &kdot_dest_[kl_bytes_];
+  const uint8_t* km = &kdot_m_[kl_bytes_];
+  if (cfg_.netlist_eval) {
+    for (unsigned i = 0; i < n; ++i) dst[kdest_[kl_bytes_ + i]] = static_cast<int8_t>(d >> (8 * i));
+  } else if (dots_bytes_) {
+    int8_t* kb = kbytes_[bank].data();
+    for (unsigned i = 0; i < n; ++i) kb[kd[i]] = km[i] < mv ? static_cast<int8_t>(d >> (8 * i)) : int8_t{0};
+  } else {
+    int16_t* kp = kdot_[bank].data();
+    for (unsigned i = 0; i < n; ++i) kp[kd[i]] = km[i] < mv ? int16_t{static_cast<int8_t>(d >> (8 * i))} : int16_t{0};
   }
   kl_bytes_ += 8;
   if (kl_bytes_ >= k_block_bytes_) {

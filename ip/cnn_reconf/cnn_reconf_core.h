@@ -52,6 +52,9 @@ struct CnnReconfConfig {
   // Evaluate every ConvMAC through its DSP netlist (slow; the default computes the same sums
   // as plain dot products over the same slots).
   bool netlist_eval = false;
+  // Dot products through the portable int16 CE kernel even where the host's byte kernel runs
+  // (the same totals; the tests compare the two).
+  bool plain_dots = false;
 
   // T_M of the pattern kernel size k runs on (k = 1..7).
   unsigned tm_for(unsigned k) const;
@@ -138,6 +141,7 @@ class CnnReconfCore final : public Tickable {
   unsigned pipeline_depth() const { return lat_cm_ + lat_tail_; }
   uint64_t measured_convmac_latency() const { return meas_cm_; }  // first window, in cycles
   uint64_t first_window_cycle() const { return first_win_cycle_; }
+  bool byte_dots() const { return dots_bytes_ != nullptr; }  // the layer runs the byte CE kernel
 
   // Statistics.
   uint64_t busy_cycles = 0;

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "ip/cnn_reconf/cnn_reconf_core.h"
+#include "ip/cnn_reconf/cnn_reconf_dots.h"
 #include "ip/cnn_reconf/cnn_reconf_golden.h"
 #include "ip/cnn_reconf/cnn_reconf_layout.h"
 #include "ip/cnn_simd/cnn_ref.h"
@@ -189,6 +190,39 @@ TEST(CnnReconfCore, TwoCesBitExact) {
   CnnReconfConfig cfg;
   cfg.t_n = 2;
   expect_bit_exact(cfg, make(8, 6, 12, 12, 3, 1, 1, false, shift_for(8, 3), 71));
+}
+
+// The host's byte CE kernel (when it has one) and the portable int16 kernel on the plain bank
+// layout: the same ofmaps and the same cycles, stalls and beats, for every kernel size, strides,
+// pooling, several ifmap groups and T_N = 8, 3 and 2.
+TEST(CnnReconfCore, ByteKernelAndPlainKernelRunTheSameLayer) {
+  for (unsigned tn : {8u, 3u, 2u})
+    for (unsigned k = 1; k <= 7; ++k) {
+      const unsigned n = tn * 2, stride = k % 2 ? 1 : 2;
+      const Data d = make(11, n, 13, 12, k, stride, (k - 1) / 2, k == 3, shift_for(11, k), 90 + k);
+      CnnReconfConfig fast, plain;
+      fast.t_n = plain.t_n = tn;
+      plain.plain_dots = true;
+      Harness a(fast, d), b(plain, d);
+      a.run();
+      b.run();
+      ASSERT_TRUE(a.core->done() && b.core->done());
+      SCOPED_TRACE(testing::Message() << "T_N " << tn << " K " << k);
+      EXPECT_FALSE(b.core->byte_dots());
+      const size_t len = (k * k * fast.tm_for(k) + 15) / 16 * 16;  // the RegArray padded to 16 values
+      EXPECT_EQ(a.core->byte_dots(), crl::ce_dots_bytes_for(len, tn) != nullptr);
+      EXPECT_EQ(a.result(), golden(d));
+      EXPECT_EQ(a.result(), b.result());
+      EXPECT_EQ(a.eng.cycle(), b.eng.cycle());
+      EXPECT_EQ(a.core->busy_cycles, b.core->busy_cycles);
+      EXPECT_EQ(a.core->shift_cycles, b.core->shift_cycles);
+      EXPECT_EQ(a.core->hold_cycles, b.core->hold_cycles);
+      EXPECT_EQ(a.core->in_starve_cycles, b.core->in_starve_cycles);
+      EXPECT_EQ(a.core->kernel_wait_cycles, b.core->kernel_wait_cycles);
+      EXPECT_EQ(a.core->out_stall_cycles, b.core->out_stall_cycles);
+      EXPECT_EQ(a.core->in_beats, b.core->in_beats);
+      EXPECT_EQ(a.core->out_beats, b.core->out_beats);
+    }
 }
 
 // An odd T_N (3) has no vector finish: the plain path, bit-exact too, with several ifmap groups
