@@ -388,18 +388,19 @@ void CnnReconfCore::take_position_tm(int16_t* dst) {
   if (cur_left_ == 0) {
     const AxisBeat& beat = in_.pop_ref();
     ++in_beats;
+    // The beat's eight bytes, one int16 each: the position itself (T_M = 8) or cur_.
     const uint64_t d = beat.data[0];
-    if (TM == 8) {  // the beat is the position
+    int16_t* bytes = TM == 8 ? dst : cur_;
 #if defined(__SSE2__)
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(dst),
-                       _mm_unpacklo_epi8(_mm_cvtsi64_si128(static_cast<long long>(d)), _mm_setzero_si128()));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(bytes),
+                     _mm_unpacklo_epi8(_mm_cvtsi64_si128(static_cast<long long>(d)), _mm_setzero_si128()));
 #else
-      for (unsigned i = 0; i < 8; ++i) dst[i] = static_cast<uint8_t>(d >> (8 * i));
+    for (unsigned i = 0; i < 8; ++i) bytes[i] = static_cast<uint8_t>(d >> (8 * i));
 #endif
+    if (TM == 8) {  // the beat is the position
       if (++pos_in_frame_ == frame_) pos_in_frame_ = 0;
       return;
     }
-    for (unsigned i = 0; i < 8; ++i) cur_[i] = static_cast<uint8_t>(d >> (8 * i));
     cur_left_ = ppb_;
     cur_idx_ = 0;
   }
