@@ -44,6 +44,14 @@ AxisBeat kernel_beat(const std::vector<int8_t>& kern, const CnnReconfLayer& l,
   b.keep = 0;
   // Byte q*8 + i of the block is ofmap n, (s, t) = st, ifmap m: n and rem = st*T_M + m step on.
   unsigned n = q * 8 / len, rem = q * 8 % len;
+  if (tm == 8) {  // the beat is the eight ifmaps of one (n, s, t): the coefficients K*K apart
+    const unsigned j0 = mg * tm, mv = j0 < l.m ? std::min(tm, l.m - j0) : 0u;
+    const int8_t* src = kern.data() + (static_cast<size_t>(ng * t_n + n) * l.m + j0) * kk + (rem >> tm_log);
+    for (unsigned m = 0; m < mv; ++m) b.data[0] |= uint64_t{static_cast<uint8_t>(src[m * kk])} << (8 * m);
+    b.keep = 0xFF;
+    b.last = q + 1 == (block + 7) / 8;
+    return b;
+  }
   for (unsigned i = 0; i < 8 && q * 8 + i < block; ++i) {
     const unsigned st = rem >> tm_log, m = rem & (tm - 1);
     const unsigned o = ng * t_n + n, j = mg * tm + m;
@@ -98,12 +106,14 @@ LayerStreamer::LayerStreamer(AxisFifo& ifmap, AxisFifo& kernel, const CnnReconfL
 
 void LayerStreamer::tick(uint64_t cycle) {
   if (!ifmap_done() && cycle >= in_start_ && cycle >= in_next_ && in_.can_push()) {
-    AxisBeat b;  // = ifmap_beat(maps_, l_, c_, img_, iq_)
+    AxisBeat& b = in_.push_slot();  // = ifmap_beat(maps_, l_, c_, img_, iq_), every field set
+    b.data = {};
     b.data[0] = iwords_[img_ * fbeats_ + iq_];
     b.last = iq_ + 1 == fbeats_;
     b.keep = b.last ? keep_end_ : keep_full_;
+    b.user = 0;
+    b.id = 0;
     b.dest = static_cast<uint8_t>(img_);
-    in_.try_push(b);
     if (first_ifmap_cycle == kNever) first_ifmap_cycle = cycle;
     last_ifmap_cycle = cycle;
     ++ifmap_beats_sent;
@@ -115,7 +125,7 @@ void LayerStreamer::tick(uint64_t cycle) {
     }
   }
   if (!kernel_done() && cycle >= k_start_ && cycle >= k_next_ && kin_.can_push()) {
-    kin_.try_push(kernel_beat(kern_, l_, c_, kmg_, kng_, kq_));
+    kin_.push_slot() = kernel_beat(kern_, l_, c_, kmg_, kng_, kq_);
     k_next_ = cycle + k_interval_;
     if (++kq_ == kbeats_) {
       kq_ = 0;
@@ -131,11 +141,13 @@ class CountingSink final : public Tickable {
  public:
   CountingSink(AxisFifo& in, bool keep) : in_(in), keep_(keep) {}
   void tick(uint64_t) override {
-    AxisBeat b;
-    if (in_.try_pop(b)) {
-      ++count;
-      if (keep_) beats.push_back(b);
+    if (!in_.can_pop()) {
+      in_.note_starve();
+      return;
     }
+    const AxisBeat& b = in_.pop_ref();
+    ++count;
+    if (keep_) beats.push_back(b);
   }
   uint64_t count = 0;
   std::vector<AxisBeat> beats;

@@ -10,6 +10,7 @@
 #include "ip/cnn_reconf/cnn_reconf_convmac.h"
 #include "ip/cnn_reconf/cnn_reconf_core.h"
 #include "ip/cnn_reconf/cnn_reconf_dots.h"
+#include "ip/cnn_reconf/cnn_reconf_layout.h"
 
 using namespace zvp;
 namespace crl = zvp::cnn_reconf;
@@ -157,4 +158,72 @@ TEST(CnnReconfStructure, CeDotKernelsAgree) {
       }
     }
   }
+}
+
+// The byte kernels (window bytes against int8 coefficients of four CEs side by side) give the
+// portable kernel's totals on the plain layout, for every shape, extreme values included, and
+// write T_N totals only.
+TEST(CnnReconfStructure, ByteCeDotKernelsAgreeWithThePlainKernel) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> byte(0, 255), coefv(-128, 127);
+  const auto plain = crl::ce_dots_padded_kernels().front();
+  unsigned shapes = 0;
+  for (size_t len = 16; len <= crl::kBytesMaxLen; len += 16)
+    for (unsigned tn = 1; tn <= 8; ++tn) {
+      const crl::CeBytesFn fn = crl::ce_dots_bytes_for(len, tn);
+      if (!fn) continue;
+      ++shapes;
+      for (unsigned rep = 0; rep < 4; ++rep) {
+        std::vector<int16_t> win(len), coef(tn * len);
+        std::vector<int8_t> quad(crl::quad_size(len, tn), 0);
+        // rep 0 and 1: the largest sums of either sign (255 x -128 and 255 x 127 everywhere).
+        for (auto& x : win) x = static_cast<int16_t>(rep < 2 ? 255 : byte(rng));
+        for (auto& x : coef) x = static_cast<int16_t>(rep == 0 ? -128 : rep == 1 ? 127 : coefv(rng));
+        for (unsigned n = 0; n < tn; ++n)
+          for (size_t i = 0; i < len; ++i) quad[crl::quad_index(n, i, tn)] = static_cast<int8_t>(coef[n * len + i]);
+        int32_t want[8], got[9];
+        plain.fn(win.data(), coef.data(), len, len, tn, want);
+        std::fill(std::begin(got), std::end(got), 12345);
+        fn(win.data(), quad.data(), got);
+        for (unsigned n = 0; n < tn; ++n) EXPECT_EQ(got[n], want[n]) << "len " << len << " tn " << tn << " CE " << n;
+        EXPECT_EQ(got[tn], 12345) << "wrote past T_N = " << tn;
+      }
+    }
+  if (shapes == 0) GTEST_SKIP() << "no byte kernel on this host (no AVX-512 VNNI)";
+  EXPECT_EQ(shapes, crl::kBytesMaxLen / 16 * 8);  // every T_N and length
+}
+
+// The weight beats carry each step's block in (n, s, t, m) order, m fastest, ifmaps beyond M as
+// zeros, the last beat zero filled (cnn_reconf_layout.h): every kernel size (T_M 8, 4, 2), a
+// partial last ifmap group and T_N = 2 and 8, against the block built byte by byte.
+TEST(CnnReconfStructure, KernelBeatsFollowTheBlockOrder) {
+  std::mt19937 rng(5);
+  for (unsigned k = 1; k <= 7; ++k)
+    for (unsigned tn : {2u, 8u})
+      for (unsigned m : {3u, 8u, 13u}) {
+        CnnReconfConfig c;
+        c.t_n = tn;
+        CnnReconfLayer l;
+        l.m = m, l.n = 2 * tn, l.k = k, l.pad = 0;
+        const unsigned tm = l.tm(c), kk = k * k, len = tn * tm * kk, beats = crl::kernel_step_beats(l, c);
+        ASSERT_EQ(beats, (len + 7) / 8);
+        std::vector<int8_t> kern(size_t{l.n} * m * kk);
+        for (auto& x : kern) x = static_cast<int8_t>(rng());
+        for (unsigned ng = 0; ng < l.n / tn; ++ng)
+          for (unsigned mg = 0; mg < l.m_groups(c); ++mg)
+            for (unsigned q = 0; q < beats; ++q) {
+              const AxisBeat b = crl::kernel_beat(kern, l, c, mg, ng, q);
+              uint64_t want = 0, keep = 0;
+              for (unsigned i = 0; i < 8 && q * 8 + i < len; ++i) {
+                const unsigned x = q * 8 + i, n = x / (tm * kk), st = x % (tm * kk) / tm, mm = x % tm;
+                const unsigned o = ng * tn + n, j = mg * tm + mm;
+                const int8_t v = j < m ? kern[(size_t{o} * m + j) * kk + st] : int8_t{0};
+                want |= uint64_t{static_cast<uint8_t>(v)} << (8 * i);
+                keep |= 1ull << i;
+              }
+              EXPECT_EQ(b.data[0], want) << "K " << k << " T_N " << tn << " M " << m << " beat " << q;
+              EXPECT_EQ(b.keep, keep) << "K " << k << " beat " << q;
+              EXPECT_EQ(b.last, q + 1 == beats) << "K " << k << " beat " << q;
+            }
+      }
 }
