@@ -7,10 +7,12 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "platform/mem/sparse_memory.h"
+#include "platform/sc/fast_time.h"
 #include "platform/ps7/ps7_cpu.h"
 #include "platform/ps7/sim_ctrl.h"
 #include "platform/sim/config.h"
@@ -511,7 +513,7 @@ struct A9Iss::Impl {
     IssExit exit = IssExit::kNone;
     bool exit_conditional = false;
     uint32_t exit_pc = 0, end = 0;  // the branch's address, the block's fall-through address
-    uint64_t runs = 0;              // executions since it was costed (by class: added up later)
+    uint64_t runs = 0;              // executions not yet in the statistics (count_runs)
   };
   std::unordered_map<uint64_t, Block> blocks;
   // The blocks last looked up, by address (in front of the map; its elements do not move).
@@ -520,10 +522,15 @@ struct A9Iss::Impl {
     Block* b = nullptr;
   };
   std::vector<Recent> recent = std::vector<Recent>(4096);
-  // Instructions by class of the runs of `b` into the statistics.
+  // The runs of `b` into the statistics: blocks, instructions, instructions by class.
   void count_runs(Block& b) {
+    st.blocks_executed += b.runs;
+    st.instructions += b.runs * b.instructions;
     for (int k = 0; k < kA9OpCount; ++k) st.by_class[k] += b.runs * b.by_class[k];
     b.runs = 0;
+  }
+  void count_all_runs() {
+    for (auto& b : blocks) count_runs(b.second);
   }
   const Block* pending = nullptr;  // the last block, ending with a branch to resolve
 
@@ -542,27 +549,25 @@ struct A9Iss::Impl {
   std::vector<uint32_t> pf_lines;
   // Tag look-ups the prefetches made (the statistics count the program's accesses only).
   uint64_t l1_pf_allocs = 0, l2_pf_hits = 0, l2_pf_misses = 0;
-  // Lines hit in L1 lately (besides last_line) whose next access is a plain L1 hit: each is in
-  // L1 (dirty if `dirty`) and no prefetch is bringing it. Its eviction, invalidation or clean, or
-  // a prefetch of it, drops it (forget).
-  struct RecentHit {
-    uint32_t line = ~0u;
-    bool dirty = false;
-  };
-  RecentHit recent_hits[4];
-  unsigned recent_next = 0;
+  // Lines hit in L1 lately (besides last_line) whose next access is a plain L1 hit, one per
+  // slot of a direct-mapped table (line number & (kHitSlots - 1)): each is in L1 (dirty if the
+  // entry's low bit is set) and no prefetch is bringing it. An entry is line << 1 | dirty, ~0u
+  // none. Its eviction, invalidation or clean, or a prefetch of it, drops it (forget); another
+  // line of its slot replaces it.
+  static constexpr uint32_t kHitSlots = 1024;
+  uint32_t recent_hits[kHitSlots];
   void remember(uint32_t ln, bool write) {
-    for (RecentHit& h : recent_hits)
-      if (h.line == ln) {
-        h.dirty |= write;
-        return;
-      }
-    recent_hits[recent_next] = RecentHit{ln, write};
-    recent_next = (recent_next + 1) % 4;
+    uint32_t& e = recent_hits[ln & (kHitSlots - 1)];
+    e = (e >> 1) == ln ? e | uint32_t(write) : ln << 1 | uint32_t(write);
   }
   void forget(uint32_t ln) {
-    for (RecentHit& h : recent_hits)
-      if (h.line == ln) h.line = ~0u;
+    uint32_t& e = recent_hits[ln & (kHitSlots - 1)];
+    if ((e >> 1) == ln) e = ~0u;
+  }
+  // True when the access is a plain L1 hit by what recent_hits knows.
+  bool recent_hit(uint32_t ln, bool write) const {
+    const uint32_t e = recent_hits[ln & (kHitSlots - 1)];
+    return (e >> 1) == ln && ((e & 1u) || !write);
   }
   void evicted(const CacheTags::Access& r) {
     if (r.evicted) forget(r.victim >> kLineShift);
@@ -572,6 +577,7 @@ struct A9Iss::Impl {
   bool last_dirty = false;   // ... and whether that access wrote it
   uint64_t last_hits = 0;    // accesses to that line, not looked up again
   double period_s = 0;
+  std::optional<FastTime> ft;  // made when the run starts (the time resolution is fixed by then)
 
   // GIC state.
   bool dist_en = false, cpu_en = false;
@@ -595,9 +601,10 @@ struct A9Iss::Impl {
       : p(pp), cpi(c), img(std::move(i)), dram(d), l1(pp.l1d_kb * 1024, pp.l1d_ways, kLine),
         l2(pp.l2_kb * 1024, pp.l2_ways, kLine), bp(pp.bp), pf(pp.prefetch) {
     quantum = p.quantum_cycles;
+    std::fill(std::begin(recent_hits), std::end(recent_hits), ~0u);
   }
 
-  sc_core::sc_time ahead() const { return sc_core::sc_time(local * period_s, sc_core::SC_SEC); }
+  sc_core::sc_time ahead() const { return ft->sec(local * period_s); }
   // The L2's line transfers on the DDR port: posted `local` cycles ahead (SystemC time is
   // behind the CPU's), a fill after bringing SystemC time to the CPU's.
   void post_line(uint32_t addr, bool write) {
@@ -606,7 +613,7 @@ struct A9Iss::Impl {
         hal->l2_post(addr, write, write ? p.line_buffers : p.linefills, ahead());
     if (w == sc_core::SC_ZERO_TIME) return;
     // Every buffer was busy: SystemC time caught up with the CPU's and the CPU waited on.
-    const double waited = w.to_seconds() / period_s;
+    const double waited = ft->seconds(w) / period_s;
     st.mem_stall_cycles += std::max(0.0, waited - local);
     cycles += std::max(waited, local);
     st.cycles = static_cast<uint64_t>(cycles + 0.5);
@@ -617,7 +624,7 @@ struct A9Iss::Impl {
     sync();
     const sc_core::sc_time t0 = sc_core::sc_time_stamp();
     hal->l2_fill(addr);
-    const double stall = (sc_core::sc_time_stamp() - t0).to_seconds() / period_s;
+    const double stall = ft->seconds(sc_core::sc_time_stamp() - t0) / period_s;
     st.mem_stall_cycles += stall;
     cycles += stall;
     st.cycles = static_cast<uint64_t>(cycles + 0.5);
@@ -641,7 +648,7 @@ struct A9Iss::Impl {
         sync();
         const sc_core::sc_time t0 = sc_core::sc_time_stamp();
         hal->l2_wait(uint64_t(ln) << kLineShift);
-        const double stall = (sc_core::sc_time_stamp() - t0).to_seconds() / period_s;
+        const double stall = ft->seconds(sc_core::sc_time_stamp() - t0) / period_s;
         st.mem_stall_cycles += stall;
         cycles += stall;
         st.cycles = static_cast<uint64_t>(cycles + 0.5);
@@ -716,22 +723,23 @@ struct A9Iss::Impl {
   }
   // One load or store to the DDR range.
   void data_access(uint32_t a, bool write) {
-    if ((a >> kLineShift) == last_line && (last_dirty || !write)) {
+    const uint32_t ln = a >> kLineShift;
+    if (ln == last_line && (last_dirty || !write)) {
+      ++last_hits;
+      return;
+    }
+    last_line = ln;
+    last_dirty = write;
+    if (recent_hit(ln, write)) {  // what the look-up would do
       ++last_hits;
       return;
     }
     look_up(a, write);
   }
-  // An access data_access could not answer from the last line.
+  // An access data_access could not answer from the last line or the recent hits (last_line
+  // and last_dirty are the access's already).
   __attribute__((noinline)) void look_up(uint32_t a, bool write) {
     const uint32_t ln = a >> kLineShift;
-    last_line = ln;
-    last_dirty = write;
-    for (const RecentHit& h : recent_hits)
-      if (h.line == ln && (h.dirty || !write)) {  // what the look-up below would do
-        ++last_hits;
-        return;
-      }
     const CacheTags::Access r = l1.access(a, write);
     if (r.hit) {
       if (!arriving.empty()) await(ln, !write);
@@ -767,8 +775,8 @@ struct A9Iss::Impl {
   // the same line beside it).
   void l2_maintenance(uint32_t a, uint32_t pa) {
     last_line = ~0u;
-    for (RecentHit& h : recent_hits) h.line = ~0u;
     const uint32_t line = pa & ~(kLine - 1);
+    if (a != kL2cSync) forget(line >> kLineShift);  // invalidated or cleaned in L1
     if (a == kL2cSync) {
       sync();
       hal->l2_drain();
@@ -1097,8 +1105,6 @@ struct A9Iss::Impl {
     if (b.size != size || (size && !b.instructions)) s.decode(b, addr, size);
     if (b.exit != IssExit::kNone) s.pending = &b;
     s.local += b.cycles;
-    s.st.instructions += b.instructions;
-    ++s.st.blocks_executed;
     ++b.runs;
   }
   // SystemC time catches up with the CPU's; true when a pending interrupt is to be taken before
@@ -1273,7 +1279,7 @@ A9Iss::~A9Iss() {
 const ElfImage& A9Iss::image() const { return impl_->img; }
 const A9Iss::Stats& A9Iss::stats() const {
   Impl& s = *impl_;
-  for (auto& b : s.blocks) s.count_runs(b.second);
+  s.count_all_runs();
   s.st.l1_hits = s.l1.hits + s.last_hits;
   s.st.l1_misses = s.l1.misses - s.l1_pf_allocs;
   s.st.l1_writebacks = s.l1.writebacks;
@@ -1305,6 +1311,7 @@ int A9Iss::run(Hal& hal) {
   Impl& s = *impl_;
   s.hal = &hal;
   s.period_s = 1.0 / (hal.counts_per_second() * 2.0);
+  s.ft.emplace();
   s.open();
   s.set_reg(UC_ARM_REG_PC, s.img.entry);
   while (true) {
@@ -1339,6 +1346,7 @@ int A9Iss::run(Hal& hal) {
   if (s.p.caches) hal.l2_drain();
   // The executed code is the CPU's compute (its busy share names the PS in the bottleneck),
   // less the busy-waits the firmware declared.
+  s.count_all_runs();
   hal.count_executed(s.cycles - s.idle_cycles, s.st.instructions);
   uc_close(s.uc);
   s.uc = nullptr;

@@ -1,5 +1,6 @@
-// Two SystemC time conversions for the per-burst paths of the bus and DDR models, computed
-// inline: equal to the last bit to sc_time(v, SC_PS) and sc_time::to_seconds() (the kernel
+// SystemC time conversions for the per-burst paths of the bus and DDR models and the
+// instruction-set simulator's line transfers, computed inline: equal to the last bit to
+// sc_time(v, SC_PS), sc_time(v, SC_SEC) and sc_time::to_seconds() (the kernel
 // scales by the time resolution the same way), without a call into the kernel and its context
 // look-up at every use. The time resolution is read once, at construction (after
 // sc_set_time_resolution). tests/platform/test_fast_time.cpp checks the equality.
@@ -15,22 +16,27 @@ class FastTime {
  public:
   FastTime()
       : res_fs_(static_cast<double>(std::llround(sc_core::sc_get_time_resolution().to_seconds() * 1e15))),
-        ps_scale_(1e3 / res_fs_) {}
+        ps_scale_(1e3 / res_fs_),
+        sec_scale_(1e15 / res_fs_) {}
 
   // sc_core::sc_time(v, sc_core::SC_PS)
-  sc_core::sc_time ps(double v) const {
-    if (v == 0) return sc_core::SC_ZERO_TIME;
-    double scaled = v * ps_scale_;
-    separate_rounding(scaled);  // the kernel rounds the product, then the sum
-    const double tmp = scaled + 0.5;
-    return sc_core::sc_time::from_value(static_cast<uint64_t>(static_cast<int64_t>(tmp)));
-  }
+  sc_core::sc_time ps(double v) const { return scaled(v, ps_scale_); }
+  // sc_core::sc_time(v, sc_core::SC_SEC)
+  sc_core::sc_time sec(double v) const { return scaled(v, sec_scale_); }
   // t.to_seconds()
   double seconds(const sc_core::sc_time& t) const {
     return static_cast<double>(t.value()) * res_fs_ * 1e-15;
   }
 
  private:
+  // The kernel's conversion of `v` in a unit of `scale` resolution units.
+  static sc_core::sc_time scaled(double v, double scale) {
+    if (v == 0) return sc_core::SC_ZERO_TIME;
+    double scaled = v * scale;
+    separate_rounding(scaled);  // the kernel rounds the product, then the sum
+    const double tmp = scaled + 0.5;
+    return sc_core::sc_time::from_value(static_cast<uint64_t>(static_cast<int64_t>(tmp)));
+  }
   // Keeps the compiler from fusing a multiply and the following add into one rounding.
   static void separate_rounding(double& x) {
 #if defined(__x86_64__) || defined(__i386__)
@@ -45,6 +51,7 @@ class FastTime {
 
   double res_fs_;    // time resolution in femtoseconds
   double ps_scale_;  // resolution units per picosecond
+  double sec_scale_;  // resolution units per second
 };
 
 }  // namespace zvp

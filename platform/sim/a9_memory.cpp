@@ -187,15 +187,6 @@ A9BranchPredictor::A9BranchPredictor(const BranchPredictorParams& p) {
   btac_mask_ = p.btac_entries - 1;
 }
 
-bool A9BranchPredictor::conditional(uint32_t pc, bool taken) {
-  uint8_t& c = ghb_[((pc >> 1) ^ history_) & ghb_mask_];
-  const bool predicted = c >= 2;
-  if (taken && c < 3) ++c;
-  if (!taken && c > 0) --c;
-  history_ = ((history_ << 1) | (taken ? 1u : 0u)) & ghb_mask_;
-  return predicted == taken;
-}
-
 bool A9BranchPredictor::indirect(uint32_t pc, uint32_t target) {
   const uint32_t i = (pc >> 1) & btac_mask_;
   const bool ok = btac_pc_[i] == pc && btac_target_[i] == target;

@@ -181,7 +181,14 @@ class A9BranchPredictor {
  public:
   explicit A9BranchPredictor(const BranchPredictorParams& p);
   // Each returns true when the branch was predicted right, and learns its outcome.
-  bool conditional(uint32_t pc, bool taken);
+  bool conditional(uint32_t pc, bool taken) {
+    uint8_t& c = ghb_[((pc >> 1) ^ history_) & ghb_mask_];
+    const bool predicted = c >= 2;
+    if (taken && c < 3) ++c;
+    if (!taken && c > 0) --c;
+    history_ = ((history_ << 1) | (taken ? 1u : 0u)) & ghb_mask_;
+    return predicted == taken;
+  }
   bool indirect(uint32_t pc, uint32_t target);
   void call(uint32_t return_addr);
   bool ret(uint32_t target);

@@ -1,6 +1,6 @@
-// The inline time conversions of the bus and DDR models give the kernel's own results to the
-// last bit, for the kinds of values those models compute (clock multiples, byte times, sums of
-// both) and for arbitrary ones.
+// The inline time conversions of the bus and DDR models and the instruction-set simulator give
+// the kernel's own results to the last bit, for the kinds of values those models compute (clock
+// multiples, byte times, sums of both, CPU cycles) and for arbitrary ones.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -32,4 +32,23 @@ TEST(FastTime, EqualsTheKernelsConversions) {
   }
   EXPECT_EQ(ft.ps(0), sc_core::SC_ZERO_TIME);
   EXPECT_EQ(checked, 2000000);
+}
+
+// Seconds as the instruction-set simulator computes them: CPU cycles (whole, halves, issue-model
+// fractions) times the clock period in seconds, and arbitrary values.
+TEST(FastTime, SecondsEqualTheKernelsConversion) {
+  const FastTime ft;
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> any(0, 1e-2), frac(0, 1);
+  const double periods_s[] = {1.0 / 666.667e6, 1.0 / 866.667e6, 1.0 / (333.3335e6 * 2.0), 1.0 / 1e9};
+  for (int i = 0; i < 2000000; ++i) {
+    double v;
+    switch (i % 3) {
+      case 0: v = any(g); break;
+      case 1: v = (double(g() % 200000) + (g() % 2) * 0.5) * periods_s[i % 4]; break;
+      default: v = (double(g() % 20000) + frac(g)) * periods_s[i % 4]; break;
+    }
+    ASSERT_EQ(ft.sec(v), sc_time(v, sc_core::SC_SEC)) << v;
+  }
+  EXPECT_EQ(ft.sec(0), sc_core::SC_ZERO_TIME);
 }
