@@ -521,7 +521,12 @@ struct A9Iss::Impl {
     uint64_t addr = ~0ull;
     Block* b = nullptr;
   };
-  std::vector<Recent> recent = std::vector<Recent>(4096);
+  static constexpr size_t kRecentBlocks = 4096;
+  Recent recent[kRecentBlocks];
+  __attribute__((noinline)) void find_block(Recent& rc, uint64_t addr) {
+    rc.addr = addr;
+    rc.b = &blocks[addr];
+  }
   // The runs of `b` into the statistics: blocks, instructions, instructions by class.
   void count_runs(Block& b) {
     st.blocks_executed += b.runs;
@@ -573,6 +578,8 @@ struct A9Iss::Impl {
     if (r.evicted) forget(r.victim >> kLineShift);
   }
   uint32_t code_lo = 0, code_hi = 0;  // the program's code (on_store)
+  uint8_t* store_base = nullptr;      // the DRAM's bytes and their number (on_store)
+  uint64_t store_size = 0;
   uint32_t last_line = ~0u;  // the line of the last access (it is in L1) ...
   bool last_dirty = false;   // ... and whether that access wrote it
   uint64_t last_hits = 0;    // accesses to that line, not looked up again
@@ -797,7 +804,7 @@ struct A9Iss::Impl {
   }
 
   // Resolves the branch that ended the last block: `next` is where execution went on.
-  void resolve_branch(uint32_t next) {
+  __attribute__((noinline)) void resolve_branch(uint32_t next) {
     const Block& b = *pending;
     pending = nullptr;
     const bool taken = !b.exit_conditional || next != b.end;
@@ -1094,13 +1101,24 @@ struct A9Iss::Impl {
   // Callbacks.
   static void on_block(uc_engine* uc, uint64_t addr, uint32_t size, void* u) {
     Impl& s = *static_cast<Impl*>(u);
-    if (s.pending) s.resolve_branch(uint32_t(addr));
+    if (const Block* pb = s.pending) {
+      if (pb->exit == IssExit::kDirect && pb->exit_conditional) {  // resolve_branch's common case
+        s.pending = nullptr;
+        ++s.st.cond_branches;
+        if (!s.bp.conditional(pb->exit_pc, uint32_t(addr) != pb->end)) {
+          ++s.st.mispredictions;
+          s.local += s.cpi.a9.mispredict_penalty;
+        }
+      } else {
+        s.resolve_branch(uint32_t(addr));
+      }
+    }
     if ((s.local >= s.quantum || s.synced) && s.catch_up()) {
       uc_emu_stop(uc);
       return;
     }
-    Recent& rc = s.recent[(addr >> 1) & (s.recent.size() - 1)];
-    if (rc.addr != addr) rc.addr = addr, rc.b = &s.blocks[addr];
+    Recent& rc = s.recent[(addr >> 1) & (kRecentBlocks - 1)];
+    if (rc.addr != addr) s.find_block(rc, addr);
     Block& b = *rc.b;
     if (b.size != size || (size && !b.instructions)) s.decode(b, addr, size);
     if (b.exit != IssExit::kNone) s.pending = &b;
@@ -1190,8 +1208,15 @@ struct A9Iss::Impl {
   static bool on_store(uc_engine* uc, uc_mem_type, uint64_t addr, int size, int64_t value, void* u) {
     Impl& s = *static_cast<Impl*>(u);
     const uint64_t v = static_cast<uint64_t>(value);
-    if (size < 1 || size > 8 || !s.dram.contains(addr, uint64_t(size))) return false;
-    std::memcpy(s.dram.data() + addr, &v, size_t(size));  // little-endian host and guest
+    if (size < 1 || size > 8 || addr >= s.store_size || uint64_t(size) > s.store_size - addr) return false;
+    uint8_t* const d = s.store_base + addr;
+    switch (size) {  // little-endian host and guest
+      case 1: *d = uint8_t(v); break;
+      case 2: std::memcpy(d, &v, 2); break;
+      case 4: std::memcpy(d, &v, 4); break;
+      case 8: std::memcpy(d, &v, 8); break;
+      default: std::memcpy(d, &v, size_t(size)); break;
+    }
     if (addr < s.code_hi && addr + uint64_t(size) > s.code_lo)
       uc_ctl_remove_cache(uc, uint64_t(addr), uint64_t(addr + uint64_t(size)));
     return true;
@@ -1231,7 +1256,9 @@ struct A9Iss::Impl {
     // looking for translated code to invalidate (notdirty_write, on every store to RAM);
     // on_store invalidates the translations of what a store into the program's code changed.
     if (dram_bytes) {
-      check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, dram.data()), "DRAM");
+      store_base = dram.data();
+      store_size = dram.size();
+      check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, store_base), "DRAM");
       check(uc_mem_protect(uc, 0, dram_bytes, UC_PROT_READ | UC_PROT_EXEC), "DRAM stores");
       uc_hook h;
       check(uc_hook_add(uc, &h, UC_HOOK_MEM_WRITE_PROT, reinterpret_cast<void*>(on_store), this, 0, dram_bytes - 1),
