@@ -629,6 +629,7 @@ void Ps7Cpu::start_line(PostedLine& l, uint64_t addr, bool write, sc_time d) {
   p.set_command(write ? tlm::TLM_WRITE_COMMAND : tlm::TLM_READ_COMMAND);
   p.set_response_status(tlm::TLM_INCOMPLETE_RESPONSE);
   (write ? st.dram_write_bytes : st.dram_read_bytes) += p_.cache_line;
+  l.addr = addr;
   l.busy = true;
   l.write = write;
   l.done_known = false;
@@ -665,7 +666,7 @@ bool Hal::l2_try_post(uint64_t addr, unsigned buffers, const sc_time& ahead) {
 bool Hal::l2_busy(uint64_t addr, const sc_time& ahead) {
   const sc_time at = sc_core::sc_time_stamp() + ahead;
   for (auto& l : cpu_.l2_lines_)
-    if (l.busy && l.p->get_address() == addr && !(l.done_known && l.done <= at)) return true;
+    if (l.busy && l.addr == addr && !(l.done_known && l.done <= at)) return true;
   return false;
 }
 
@@ -675,7 +676,7 @@ void Hal::l2_wait(uint64_t addr) {
     const sc_time now = sc_core::sc_time_stamp();
     Ps7Cpu::PostedLine* w = nullptr;
     for (auto& l : c.l2_lines_)
-      if (l.busy && l.p->get_address() == addr) w = &l;
+      if (l.busy && l.addr == addr) w = &l;
     if (!w) return;
     if (w->done_known && w->done <= now) {
       w->busy = false;

@@ -255,6 +255,7 @@ class Ps7Cpu final : public sc_core::sc_module {
   struct PostedLine {
     std::unique_ptr<tlm::tlm_generic_payload> p;
     bool busy = false, done_known = false, write = false;
+    uint64_t addr = 0;  // the line's address (p's)
     sc_core::sc_time done;
   };
   // A line buffer free `at` for a transfer in the direction of `write` (fewer than `buffers`

@@ -22,9 +22,11 @@
 // ahead it runs (`depth`) and how many misses confirm a stream are not in the TRM: parameters.
 //
 // LineTable: a map from line numbers to small records (the lines a prefetch is bringing), an
-// open-addressing hash table: a look-up that finds nothing costs a probe or two and no heap
-// node is made or freed per line.
+// open-addressing hash table: no heap node is made or freed per line. Beside it, the number of
+// keys per value of the key's low bits: a look-up of a key none shares them with costs one
+// read.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -65,11 +67,12 @@ class CacheTags {
 template <typename T>
 class LineTable {
  public:
-  LineTable() { slots_.resize(16); }
+  LineTable() : count_(kCounts, 0) { slots_.resize(16); }
   bool empty() const { return n_ == 0; }
   size_t size() const { return n_; }
   // The record of `key`, nullptr if there is none (valid until the next put or erase).
   T* find(uint32_t key) {
+    if (!count_[key & (kCounts - 1)]) return nullptr;
     for (size_t i = home(key);; i = (i + 1) & mask()) {
       Slot& s = slots_[i];
       if (s.key == key) return &s.value;
@@ -84,12 +87,14 @@ class LineTable {
     }
     if (2 * (n_ + 1) > slots_.size()) grow();
     place(key, value);
+    ++count_[key & (kCounts - 1)];
     ++n_;
   }
   // Removes the record `v` points to (from find).
   void erase(T* v) {
     size_t i = static_cast<size_t>(reinterpret_cast<Slot*>(reinterpret_cast<char*>(v) - offsetof(Slot, value)) -
                                    slots_.data());
+    --count_[slots_[i].key & (kCounts - 1)];
     slots_[i].key = kEmpty;
     --n_;
     // Backward shift: the records after it in the probe run move into the gap if their home
@@ -111,8 +116,9 @@ class LineTable {
     std::vector<Slot> old(slots_.size());
     old.swap(slots_);
     n_ = 0;
+    std::fill(count_.begin(), count_.end(), uint16_t{0});
     for (const Slot& s : old)
-      if (s.key != kEmpty && !pred(s.key, s.value)) place(s.key, s.value), ++n_;
+      if (s.key != kEmpty && !pred(s.key, s.value)) place(s.key, s.value), ++count_[s.key & (kCounts - 1)], ++n_;
   }
 
  private:
@@ -135,6 +141,10 @@ class LineTable {
     for (const Slot& s : old)
       if (s.key != kEmpty) place(s.key, s.value);
   }
+  // Keys per value of their low bits (line numbers of 32-bit addresses have 27 bits: at most
+  // 2^15 keys share a value).
+  static constexpr uint32_t kCounts = 4096;
+  std::vector<uint16_t> count_;
   std::vector<Slot> slots_;
   size_t n_ = 0;
 };
