@@ -580,6 +580,9 @@ struct A9Iss::Impl {
   uint32_t code_lo = 0, code_hi = 0;  // the program's code (on_store)
   uint8_t* store_base = nullptr;      // the DRAM's bytes and their number (on_store)
   uint64_t store_size = 0;
+  // The bytes of an unaligned store still to be offered again one by one, the next one's address.
+  unsigned store_again = 0;
+  uint64_t store_again_at = 0;
   uint32_t last_line = ~0u;  // the line of the last access (it is in L1) ...
   bool last_dirty = false;   // ... and whether that access wrote it
   uint64_t last_hits = 0;    // accesses to that line, not looked up again
@@ -1197,16 +1200,27 @@ struct A9Iss::Impl {
     uc_emu_stop(uc);
   }
 
-  static void on_mem(uc_engine*, uc_mem_type type, uint64_t addr, int, int64_t, void* u) {
-    static_cast<Impl*>(u)->data_access(uint32_t(addr), type == UC_MEM_WRITE);
+  // A load from the DRAM (the stores' accesses are on_store's).
+  static void on_mem(uc_engine*, uc_mem_type, uint64_t addr, int, int64_t, void* u) {
+    static_cast<Impl*>(u)->data_access(uint32_t(addr), false);
   }
 
-  // A store to the DRAM (mapped read-only, open): into the store's bytes. An unaligned one is
-  // offered again byte by byte, each with its own value: the same bytes again. Translated code
-  // of the bytes a store into the program's code changed is dropped (the block that stored
-  // goes on as translated, as a core goes on with what it fetched until an ISB).
+  // A store to the DRAM (mapped read-only, open): its access to the data caches, then its
+  // bytes. An unaligned one is offered again byte by byte after that (unicorn's write hook,
+  // which the access would take otherwise, sees the store once), each byte with its own value:
+  // the same bytes again, no access. Translated code of the bytes a store into the program's
+  // code changed is dropped (the block that stored goes on as translated, as a core goes on
+  // with what it fetched until an ISB).
   static bool on_store(uc_engine* uc, uc_mem_type, uint64_t addr, int size, int64_t value, void* u) {
     Impl& s = *static_cast<Impl*>(u);
+    if (s.store_again && size == 1 && addr == s.store_again_at) {
+      --s.store_again;
+      ++s.store_again_at;
+    } else {
+      s.store_again = 0;
+      if (s.p.caches) s.data_access(uint32_t(addr), true);
+      if (size > 1 && (addr & uint64_t(size - 1))) s.store_again = unsigned(size), s.store_again_at = addr;
+    }
     const uint64_t v = static_cast<uint64_t>(value);
     if (size < 1 || size > 8 || addr >= s.store_size || uint64_t(size) > s.store_size - addr) return false;
     uint8_t* const d = s.store_base + addr;
@@ -1281,7 +1295,7 @@ struct A9Iss::Impl {
     check(uc_hook_add(uc, &h, UC_HOOK_BLOCK, reinterpret_cast<void*>(on_block), this, 1, 0), "block hook");
     check(uc_hook_add(uc, &h, UC_HOOK_INTR, reinterpret_cast<void*>(on_intr), this, 1, 0), "exception hook");
     if (p.caches && dram_bytes)
-      check(uc_hook_add(uc, &h, UC_HOOK_MEM_READ | UC_HOOK_MEM_WRITE, reinterpret_cast<void*>(on_mem), this, 0,
+      check(uc_hook_add(uc, &h, UC_HOOK_MEM_READ, reinterpret_cast<void*>(on_mem), this, 0,
                         dram_bytes - 1),
             "data cache hook");
     check(uc_hook_add(uc, &h, UC_HOOK_MEM_UNMAPPED, reinterpret_cast<void*>(on_unmapped), this, 1, 0),

@@ -318,9 +318,10 @@ TEST(IssTiming, FlushRangeWritesTheDirtyLinesBackToTheDdr) {
 }
 
 // Stores of every size, unaligned ones (one across a 4 KB page) and a store into the program's
-// own code: the bytes in the DRAM are those the ARM semantics give, and the patched instruction
+// own code: the bytes in the DRAM are those the ARM semantics give, the patched instruction
 // runs the new way although it had been translated before (the DRAM is mapped read-only with
-// the stores done beside unicorn, see A9Iss::Impl::open).
+// the stores done beside unicorn, see A9Iss::Impl::open), and each store is one data-cache
+// access however unicorn splits an unaligned one.
 //   0x00 r8 = 0x01000000 (kBuffer), r1 = 0x12345678
 //   0x10 str r1, [r8]; strh r1, [r8, #5]; strb r1, [r8, #9]; str r1, [r8, #13]; str r1, [r8, #4094]
 //   0x24 r2 = r1, r3 = 0x55; strd r2, r3, [r8, #16]
@@ -337,8 +338,9 @@ TEST(IssMemory, StoresOfEverySizeAndAStoreIntoTheCode) {
   };
   Rig rig;
   std::vector<uint8_t> got(4100, 0xEE);
+  A9Iss::Stats st;
   rig.ps->cpu.set_firmware([&](Hal& hal) {
-    run(hal, *rig.ps, Entry(0), 0, 0, IssParams(), 0, prog);
+    st = run(hal, *rig.ps, Entry(0), 0, 0, IssParams(), 0, prog);
     rig.ps->ddr.memory().read(kBuffer, got.data(), got.size());
   });
   sc_core::sc_start();
@@ -348,6 +350,8 @@ TEST(IssMemory, StoresOfEverySizeAndAStoreIntoTheCode) {
   EXPECT_EQ(std::vector<uint8_t>(got.begin() + 32, got.begin() + 36), (std::vector<uint8_t>{1, 0, 0, 0}));
   EXPECT_EQ(std::vector<uint8_t>(got.begin() + 4094, got.begin() + 4098), (std::vector<uint8_t>{0x78, 0x56, 0x34, 0x12}));
   EXPECT_EQ(got[4098], 0);
+  // Nine stores (strd is two) and the literal load of the new instruction.
+  EXPECT_EQ(st.l1_hits + st.l1_misses, 10u);
 }
 
 }  // namespace
