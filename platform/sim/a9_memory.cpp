@@ -104,7 +104,7 @@ void A9Prefetcher::run_ahead(Stream& s, std::vector<uint32_t>& out) {
   // Line numbers of accesses are never negative and a page's lines are a power of two: two
   // lines share a page when they agree above its line bits.
   const int32_t page_lines = int32_t(p_.page >> shift_);
-  while ((s.next - s.last) / s.stride <= int32_t(p_.depth)) {
+  while (strides_below(s.next - s.last, s.stride, int32_t(p_.depth) + 1)) {
     if (s.next < 0 || (s.next ^ s.last) >= page_lines) {  // the page ends: the stream stops
       s.valid = s.active = false;
       return;
@@ -123,7 +123,7 @@ void A9Prefetcher::miss(uint32_t addr, std::vector<uint32_t>& out) {
       s.last = ln;
       s.used_at = clock_;
       if (++s.count >= p_.confirm) {
-        if (!s.active || (s.next - ln) / s.stride < 1) s.next = ln + s.stride;
+        if (!s.active || strides_below(s.next - ln, s.stride, 1)) s.next = ln + s.stride;
         s.active = true;
         run_ahead(s, out);
       }
@@ -167,7 +167,9 @@ void A9Prefetcher::used(uint32_t addr, std::vector<uint32_t>& out) {
   for (Stream& s : s_) {
     if (!s.active) continue;
     const int32_t d = ln - s.last;
-    if (d % s.stride || d / s.stride < 1 || (s.next - ln) / s.stride < 1) continue;
+    if (strides_below(d, s.stride, 1) || strides_below(s.next - ln, s.stride, 1) ||
+        (d != s.stride && d % s.stride))
+      continue;
     s.last = ln;
     s.used_at = clock_;
     run_ahead(s, out);

@@ -118,7 +118,11 @@ class LineTable {
     n_ = 0;
     std::fill(count_.begin(), count_.end(), uint16_t{0});
     for (const Slot& s : old)
-      if (s.key != kEmpty && !pred(s.key, s.value)) place(s.key, s.value), ++count_[s.key & (kCounts - 1)], ++n_;
+      if (s.key != kEmpty && !pred(s.key, s.value)) {
+        place(s.key, s.value);
+        ++count_[s.key & (kCounts - 1)];
+        ++n_;
+      }
   }
 
  private:
@@ -171,6 +175,12 @@ class A9Prefetcher {
   void miss(uint32_t addr, std::vector<uint32_t>& out);
   // The program used a line the prefetcher fetched: its stream goes on (lines to `out`).
   void used(uint32_t addr, std::vector<uint32_t>& out);
+  // x / stride < k (C++ division, truncating) for k >= 1, without dividing: with y = x times the
+  // sign of the stride, y / |stride| < k is y < k |stride| (a negative y gives 0 or less).
+  static bool strides_below(int32_t x, int32_t stride, int32_t k) {
+    const int64_t y = stride < 0 ? -int64_t{x} : int64_t{x};
+    return y < int64_t{k} * (stride < 0 ? -int64_t{stride} : int64_t{stride});
+  }
 
  private:
   struct Stream {

@@ -125,6 +125,19 @@ TEST(A9Prefetcher, TwoInterleavedStreamsAndAThirdReplacingTheOldest) {
   EXPECT_EQ(out, (std::vector<uint32_t>{0x200A0}));
 }
 
+// The stream's comparisons without a division give the division's answers.
+TEST(A9Prefetcher, StrideComparisonsEqualTheDivisions) {
+  for (int32_t stride = -20; stride <= 20; ++stride) {
+    if (!stride) continue;
+    for (int32_t k = 1; k <= 20; ++k)
+      for (int32_t x = -3000; x <= 3000; ++x)
+        ASSERT_EQ(A9Prefetcher::strides_below(x, stride, k), x / stride < k) << x << " " << stride << " " << k;
+  }
+  for (int32_t x : {(1 << 27) - 1, -(1 << 27), (1 << 27) - 7})
+    for (int32_t stride : {1, -1, 7, -8, 8})
+      for (int32_t k : {1, 2, 3, 17}) EXPECT_EQ(A9Prefetcher::strides_below(x, stride, k), x / stride < k);
+}
+
 // The open-addressing table against std::map over random puts, look-ups, erases and purges
 // (keys clustered as line numbers are, so probe runs collide and erases shift records back).
 TEST(LineTable, AgreesWithAnOrderedMap) {
