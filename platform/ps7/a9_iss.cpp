@@ -517,15 +517,30 @@ struct A9Iss::Impl {
   };
   std::unordered_map<uint64_t, Block> blocks;
   // The blocks last looked up, by address (in front of the map; its elements do not move).
+  // A slot holds one address (its block's address bits 12:1 are the slot's number) and what the
+  // block hook needs of its block: the costed size (~0u: to be costed again at the next run),
+  // the cycles, whether it ends with a branch to resolve.
   struct Recent {
     uint64_t addr = ~0ull;
     Block* b = nullptr;
+    double cycles = 0;
+    uint32_t size = ~0u;
+    bool exit = false;
   };
   static constexpr size_t kRecentBlocks = 4096;
   Recent recent[kRecentBlocks];
-  __attribute__((noinline)) void find_block(Recent& rc, uint64_t addr) {
-    rc.addr = addr;
-    rc.b = &blocks[addr];
+  // The block of `addr` in `rc`, decoded and costed if it is new or its size changed.
+  __attribute__((noinline)) void find_block(Recent& rc, uint64_t addr, uint32_t size) {
+    if (rc.addr != addr) {
+      rc.addr = addr;
+      rc.b = &blocks[addr];
+    }
+    Block& b = *rc.b;
+    if (b.size != size || (size && !b.instructions)) decode(b, addr, size);
+    // A block of code that did not decode is decoded again at each run.
+    rc.size = b.size == size && (!size || b.instructions) ? size : ~0u;
+    rc.cycles = b.cycles;
+    rc.exit = b.exit != IssExit::kNone;
   }
   // The runs of `b` into the statistics: blocks, instructions, instructions by class.
   void count_runs(Block& b) {
@@ -1121,12 +1136,10 @@ struct A9Iss::Impl {
       return;
     }
     Recent& rc = s.recent[(addr >> 1) & (kRecentBlocks - 1)];
-    if (rc.addr != addr) s.find_block(rc, addr);
-    Block& b = *rc.b;
-    if (b.size != size || (size && !b.instructions)) s.decode(b, addr, size);
-    if (b.exit != IssExit::kNone) s.pending = &b;
-    s.local += b.cycles;
-    ++b.runs;
+    if (rc.addr != addr || rc.size != size) s.find_block(rc, addr, size);
+    if (rc.exit) s.pending = rc.b;
+    s.local += rc.cycles;
+    ++rc.b->runs;
   }
   // SystemC time catches up with the CPU's; true when a pending interrupt is to be taken before
   // the block whose hook runs (stopped there, the block has not run).
