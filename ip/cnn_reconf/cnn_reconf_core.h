@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "ip/cnn_reconf/cnn_reconf_convmac.h"
+#include "ip/cnn_reconf/cnn_reconf_dots.h"
 #include "ip/cnn_reconf/cnn_reconf_regs.h"
 #include "platform/sim/axis.h"
 #include "platform/sim/bram.h"
@@ -51,6 +52,9 @@ struct CnnReconfConfig {
   // Evaluate every ConvMAC through its DSP netlist (slow; the default computes the same sums
   // as plain dot products over the same slots).
   bool netlist_eval = false;
+  // Dot products through the portable int16 CE kernel even where the host's byte kernel runs
+  // (the same totals; the tests compare the two).
+  bool plain_dots = false;
 
   // T_M of the pattern kernel size k runs on (k = 1..7).
   unsigned tm_for(unsigned k) const;
@@ -137,6 +141,7 @@ class CnnReconfCore final : public Tickable {
   unsigned pipeline_depth() const { return lat_cm_ + lat_tail_; }
   uint64_t measured_convmac_latency() const { return meas_cm_; }  // first window, in cycles
   uint64_t first_window_cycle() const { return first_win_cycle_; }
+  bool byte_dots() const { return dots_bytes_ != nullptr; }  // the layer runs the byte CE kernel
 
   // Statistics.
   uint64_t busy_cycles = 0;
@@ -158,14 +163,25 @@ class CnnReconfCore final : public Tickable {
  private:
   struct Token {
     bool valid = false;
-    unsigned step = 0, mg = 0, ng = 0, r = 0, c = 0;
+    unsigned mg = 0, ng = 0, r = 0, c = 0;
   };
 
   void begin_layer(uint64_t cycle);
   void load_kernels();
-  bool next_position(int16_t* dst);  // ifmap unpacker; false when no beat is available
-  void shift(const int16_t* pos);
-  void issue_window(uint64_t cycle);
+  // One cycle of a running layer whose T_M is TM.
+  template <unsigned TM>
+  void tick_tm(uint64_t cycle);
+  // Ifmap unpacker: the next position's T_M values into dst, when a beat is there or a packed
+  // beat has positions left (take_position_tm: the caller checked).
+  template <unsigned TM>
+  void take_position_tm(int16_t* dst);
+  bool next_position(int16_t* dst);  // false (a starve) when no beat is available
+  // Shifts the RegArray and the Line Shift Buffer by one position and returns word 0 of line 0,
+  // where the new position's T_M values go.
+  template <unsigned TM>
+  int16_t* shift_room_tm();
+  template <unsigned TM>
+  void issue_window_tm(uint64_t cycle);
   // Calls f(s, t, src) for each window position (row s, column t) inside the ifmap; src points
   // at that position's T_M ifmap words in the RegArray.
   template <class F>
@@ -173,11 +189,14 @@ class CnnReconfCore final : public Tickable {
   // The T_N CE totals of the window at (y0, x0), newest column j, into `out` (T_N): through the
   // ConvMAC slots (netlist_eval, mv ifmaps valid) or as dense dot products.
   void convmac_window(int y0, int x0, int j, unsigned mv, int32_t* out);
+  template <unsigned TM>
   void dot_window(int y0, int x0, int j, int32_t* out);
   void advance_window_pointer();
   void update_window_need();
   void pipeline_exit(uint64_t cycle);
   void finalize(const Token& t, const int32_t* sums);
+  template <unsigned TN>
+  void finalize_tn(const Token& t, const int32_t* sums);
   void output_value(const uint8_t* v, unsigned r, unsigned c, unsigned ng);
 
   CnnReconfConfig cfg_;
@@ -195,6 +214,8 @@ class CnnReconfCore final : public Tickable {
   uint64_t start_cycle_ = 0;
   unsigned cms_ = 4, bank_slots_ = 0, lsbw_ = 16;  // ConvMACs per CE, bank slots per CE, LSB word
   std::vector<unsigned> bounds_;
+  uint64_t macs_per_window_ = 0;
+  std::vector<uint8_t> row_inside_, col_inside_;  // per output row / column: window inside the ifmap
 
   // Ifmap unpacker: the bytes of the current beat (and room for an eight-value copy from any).
   int16_t cur_[16] = {};
@@ -234,7 +255,17 @@ class CnnReconfCore final : public Tickable {
   std::vector<uint16_t> kdot_dest_;  // byte of the stream block -> kdot_ index
   std::vector<uint8_t> kdot_m_;      // byte of the stream block -> its ifmap m in the group
   std::vector<int16_t> bord_;        // a border window's valid words, zeros elsewhere (ra_pad_len_)
-
+  std::vector<int8_t> kbytes_[2];    // the same banks for the byte kernel: int8, quad layout
+  // The T_N CE totals of the window values `win` (ra_pad_len_) with the coefficients of `bank`:
+  // the byte kernel of the layer's shape when the host has one (banks in its layout), else the
+  // padded kernel on the plain layout.
+  cnn_reconf::CeBytesFn dots_bytes_ = nullptr;
+  void ce_dots(const int16_t* win, unsigned bank, int32_t* out) const {
+    if (dots_bytes_)
+      dots_bytes_(win, kbytes_[bank].data(), out);
+    else
+      cnn_reconf::ce_dots_padded(win, kdot_[bank].data(), ra_pad_len_, ra_pad_len_, cfg_.t_n, out);
+  }
   // Pipeline: ConvMAC stage (lat_cm_) then final chain + Ofmaps store + ReLU (lat_tail_). Both
   // advance together, so a window is one token in a ring of lat_cm_ + lat_tail_ slots with the
   // T_N CE totals (the final chain's sum of the ConvMAC outputs).
