@@ -156,6 +156,7 @@ void Mm2sMover::commit_in_order() {
 }
 
 void Mm2sMover::step(uint64_t cycle) {
+  stalled_now_ = false;
   if (!active()) return;
   ++busy_cycles;
   if (ndone_ != 0) commit_in_order();
@@ -222,6 +223,7 @@ void Mm2sMover::step(uint64_t cycle) {
     } else if (!out_->can_push()) {
       out_->note_stall();  // counts the stall on the stream
       ++stream_stall_cycles;
+      stalled_now_ = true;
     } else {
       const Cmd& c = cmds_[head_];
       // Written in place: the TDATA words of the stream's width are cleared (bytes beyond n are
@@ -321,6 +323,7 @@ void S2mmMover::receive(uint64_t) {
   if (!in_->can_pop()) {
     in_->note_starve();  // counts the starve cycle on the stream
     ++stream_wait_cycles;
+    starved_now_ = true;
     return;
   }
   if (!e.dropping && fifo_.room() < cfg_.stream_bytes) {
@@ -433,6 +436,7 @@ void S2mmMover::retire() {
 }
 
 void S2mmMover::step(uint64_t cycle) {
+  starved_now_ = false;
   if (!active()) return;
   ++busy_cycles;
   if (error != BusResp::Okay) return;

@@ -133,6 +133,25 @@ class Mm2sMover final : public BusClient {
   bool active() const { return ncmd_ != 0 || outstanding_ != 0; }
   unsigned outstanding() const { return outstanding_; }
 
+  // Dormancy (cycle_engine.h): after a step whose beat was blocked by the full output stream,
+  // with no burst in flight and no burst that could be issued (none left, or no FIFO room),
+  // every further step only counts the same cycles until the stream has room. blocked() says
+  // whether that holds; count_blocked(n, ...) counts n such steps at once (burst_waits: the
+  // value of blocked_burst_waits() when it fell asleep).
+  bool blocked() const {
+    return stalled_now_ && outstanding_ == 0 && error == BusResp::Okay &&
+           (issue_loaded_ ? fifo_.size() + issue_n_ > fifo_.capacity() : addr_idx_ >= ncmd_);
+  }
+  bool blocked_burst_waits() const { return issue_loaded_; }
+  bool stalled_now() const { return stalled_now_; }
+  void count_blocked(uint64_t n, bool burst_waits) {
+    busy_cycles += n;
+    if (burst_waits) fifo_full_cycles += n;
+    stream_stall_cycles += n;
+    out_->add_stall_cycles(n);
+  }
+  AxisFifo* stream() const { return out_; }
+
   uint64_t cmds_done = 0;           // commands whose last beat was sent
   BusResp error = BusResp::Okay;    // first error response (the mover stops on it)
 
@@ -166,6 +185,7 @@ class Mm2sMover final : public BusClient {
   unsigned ndone_ = 0;     // slots returned and not yet committed
   uint32_t issue_n_ = 0;   // bytes of the next burst of the loaded command
   unsigned strm_words_ = 0;  // TDATA words of the output stream
+  bool stalled_now_ = false;  // the last step's beat was blocked by the output stream
 };
 
 // Stream -> memory. A command offers a buffer of `len` bytes at `addr`; it receives beats until
@@ -200,6 +220,27 @@ class S2mmMover final : public BusClient {
   bool active() const { return ncmd_ != 0 || outstanding_ != 0; }
   bool receiving() const { return rx_idx_ < ncmd_; }
   unsigned outstanding() const { return outstanding_; }
+
+  // Dormancy (cycle_engine.h): after a step that found the input stream empty, with no burst
+  // in flight and too little received for the next write burst (of a packet that goes on),
+  // every further step only counts the same wait until a beat arrives. starving() says
+  // whether that holds; count_starving(n) counts n such steps at once.
+  bool starving() const {
+    if (!starved_now_ || outstanding_ != 0 || error != BusResp::Okay || rx_idx_ >= ncmd_) return false;
+    if (wr_idx_ >= ncmd_) return true;
+    const Entry& e = q_[(head_ + wr_idx_) % kCmdQueue];
+    if (e.rx_done) return false;
+    if (e.rx == e.issued) return true;
+    return e.rx - e.issued < next_burst_bytes(e.cmd.addr + e.issued, e.cmd.len - e.issued,
+                                              cfg_.mm_bytes, cfg_.max_burst_beats);
+  }
+  void count_starving(uint64_t n) {
+    busy_cycles += n;
+    stream_wait_cycles += n;
+    in_->add_starve_cycles(n);
+  }
+  AxisFifo* stream() const { return in_; }
+  bool starved_now() const { return starved_now_; }
 
   uint64_t cmds_done = 0;
   BusResp error = BusResp::Okay;
@@ -240,6 +281,7 @@ class S2mmMover final : public BusClient {
   unsigned outstanding_ = 0;
   Status stq_[kCmdQueue];
   unsigned st_head_ = 0, nst_ = 0;
+  bool starved_now_ = false;  // the last step found the input stream empty
 };
 
 }  // namespace zvp

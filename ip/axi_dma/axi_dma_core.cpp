@@ -136,6 +136,7 @@ uint64_t AxiDmaCore::address(const Chan& c) const {
 }
 
 void AxiDmaCore::on_cr_write(Chan& c, uint32_t stored) {
+  wake();  // a sleeping core sees the write in the cycle it takes effect
   if (stored & kCrReset) {
     // A soft reset of either channel resets the whole core, gracefully (tick() waits for the
     // bursts in flight before the registers return to their reset values).
@@ -162,6 +163,7 @@ void AxiDmaCore::on_cr_write(Chan& c, uint32_t stored) {
 }
 
 void AxiDmaCore::on_len_write(Chan& c, uint32_t stored) {
+  wake();
   // PG021: writing LENGTH while halted has no effect on DMA operations; writing it during a
   // transfer is not a supported use and is ignored here as well.
   if (c.st != State::Running || c.busy || c.start_pending || stored == 0) return;
@@ -284,11 +286,69 @@ void AxiDmaCore::do_reset() {
   reset_pending_ = false;
 }
 
+void AxiDmaCore::settle_nap(Nap& n, bool s2mm, uint64_t cycle) {
+  const uint64_t k = cycle - n.from;
+  n.from = cycle;
+  if (k == 0) return;
+  napped_cycles += k;
+  if (s2mm) {
+    s2mm_mover_.count_starving(k);
+    if (n.busy) s2mm_busy_cycles += k;
+  } else {
+    mm2s_mover_.count_blocked(k, n.burst_waits);
+    if (n.busy) mm2s_busy_cycles += k;
+  }
+}
+
+void AxiDmaCore::settle(uint64_t cycle) {
+  if (mm2s_nap_.on) settle_nap(mm2s_nap_, false, cycle);
+  if (s2mm_nap_.on) settle_nap(s2mm_nap_, true, cycle);
+}
+
+bool AxiDmaCore::wake_nap(Nap& n, bool s2mm, uint64_t cycle) {
+  const bool changed = s2mm ? s2mm_mover_.stream()->can_pop() : mm2s_mover_.stream()->can_push();
+  if (!changed && regs_.version() == n.version && !reset_pending_ && dormancy_allowed())
+    return false;
+  settle_nap(n, s2mm, cycle);
+  n.on = false;
+  return true;
+}
+
+void AxiDmaCore::maybe_nap(uint64_t cycle) {
+  if (!dormancy_allowed() || reset_pending_) return;
+  const uint64_t v = regs_.version();
+  if (mm2s_.present && !mm2s_nap_.on && mm2s_.st == State::Running && !mm2s_.start_pending &&
+      mm2s_mover_.blocked()) {
+    mm2s_nap_ = Nap{true, mm2s_mover_.blocked_burst_waits(), mm2s_.busy, cycle + 1, v};
+  }
+  if (s2mm_.present && !s2mm_nap_.on && s2mm_.st == State::Running && !s2mm_.start_pending &&
+      s2mm_mover_.starving()) {
+    s2mm_nap_ = Nap{true, false, s2mm_.busy, cycle + 1, v};
+  }
+  if (mm2s_nap_.on) mm2s_nap_.version = v;
+  if (s2mm_nap_.on) s2mm_nap_.version = v;
+  // The whole core sleeps when no channel would do anything but count.
+  auto quiet = [](const Chan& c, bool napping, bool active) {
+    return !c.present || napping ||
+           (!active && !c.busy && !c.start_pending && c.st != State::Stopping);
+  };
+  if (quiet(mm2s_, mm2s_nap_.on, mm2s_.present && mm2s_mover_.active()) &&
+      quiet(s2mm_, s2mm_nap_.on, s2mm_.present && s2mm_mover_.active()) &&
+      (mm2s_nap_.on || s2mm_nap_.on)) {
+    if (mm2s_nap_.on) mm2s_mover_.stream()->wake_on_change(this);
+    if (s2mm_nap_.on) s2mm_mover_.stream()->wake_on_change(this);
+    fall_asleep();
+    ++sleeps;
+  }
+}
+
 void AxiDmaCore::tick(uint64_t cycle) {
   if (mm2s_.present) drain_responses(bus_mm2s_, cycle);
   if (s2mm_.present && (!mm2s_.present || bus_s2mm_ != bus_mm2s_))
     drain_responses(bus_s2mm_, cycle);
   if (reset_pending_) {
+    settle(cycle);
+    mm2s_nap_.on = s2mm_nap_.on = false;
     if (mm2s_.present) mm2s_mover_.abort();
     if (s2mm_.present) s2mm_mover_.abort();
     if ((!mm2s_.present || mm2s_mover_.outstanding() == 0) &&
@@ -296,8 +356,28 @@ void AxiDmaCore::tick(uint64_t cycle) {
       do_reset();
     return;
   }
-  if (mm2s_.present) step_mm2s(cycle);
-  if (s2mm_.present) step_s2mm(cycle);
+  // A channel blocked in this cycle may begin a nap; one napping on may let the core sleep
+  // unless the other one works.
+  bool blocked = false, napping = false, working = false;
+  if (mm2s_.present) {
+    if (!mm2s_nap_.on || wake_nap(mm2s_nap_, false, cycle)) {
+      step_mm2s(cycle);
+      if (mm2s_mover_.stalled_now()) blocked = true;
+      else working = mm2s_mover_.active();
+    } else {
+      napping = true;
+    }
+  }
+  if (s2mm_.present) {
+    if (!s2mm_nap_.on || wake_nap(s2mm_nap_, true, cycle)) {
+      step_s2mm(cycle);
+      if (s2mm_mover_.starved_now()) blocked = true;
+      else working |= s2mm_mover_.active();
+    } else {
+      napping = true;
+    }
+  }
+  if (blocked || (napping && !working)) maybe_nap(cycle);
 }
 
 bool AxiDmaCore::idle() const {

@@ -43,6 +43,11 @@ class AxiDmaCore final : public Tickable {
 
   void tick(uint64_t cycle) override;
   bool idle() const override;
+  // Dormancy: a channel whose mover is blocked (Mm2sMover::blocked(), S2mmMover::starving())
+  // naps: it is not stepped until its stream changes or a register is written; with every
+  // present channel napping or quiet the core sleeps (the engine does not tick it).
+  bool may_nap() const override { return true; }
+  void settle(uint64_t cycle) override;
 
   bool mm2s_introut() const { return introut(mm2s_); }
   bool s2mm_introut() const { return introut(s2mm_); }
@@ -65,6 +70,9 @@ class AxiDmaCore final : public Tickable {
   uint64_t mm2s_busy_cycles = 0, s2mm_busy_cycles = 0;
   uint64_t errors = 0;
   uint64_t mm2s_last_done_cycle = 0, s2mm_last_done_cycle = 0;
+  // Dormancy diagnostics (not simulated figures): channel cycles counted in bulk, and how often
+  // the whole core fell asleep.
+  uint64_t napped_cycles = 0, sleeps = 0;
 
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 
@@ -77,6 +85,19 @@ class AxiDmaCore final : public Tickable {
     bool busy = false;
     bool present = true;
   };
+  // A channel's nap: since cycle `from`, each cycle counts what `burst_waits` / `busy` say.
+  struct Nap {
+    bool on = false;
+    bool burst_waits = false;  // MM2S: fifo_full_cycles counts too
+    bool busy = false;         // the channel's busy cycles count too
+    uint64_t from = 0;
+    uint64_t version = 0;      // regs_.version() when it began
+  };
+  void settle_nap(Nap& n, bool s2mm, uint64_t cycle);
+  // Ends the channel's nap when its stream changed, a register was written or dormancy is off;
+  // true when the channel is to be stepped in this cycle.
+  bool wake_nap(Nap& n, bool s2mm, uint64_t cycle);
+  void maybe_nap(uint64_t cycle);
   void build_regs();
   void on_cr_write(Chan& c, uint32_t stored);
   void on_len_write(Chan& c, uint32_t stored);
@@ -97,6 +118,7 @@ class AxiDmaCore final : public Tickable {
   S2mmMover s2mm_mover_;
   uint64_t mm2s_seen_ = 0;
   bool reset_pending_ = false;
+  Nap mm2s_nap_, s2mm_nap_;
 };
 
 }  // namespace zvp

@@ -150,6 +150,7 @@ ClockDomain::ClockDomain(sc_core::sc_module_name name, double mhz, unsigned quan
   if (period_.value() != 0) exact_cycles_ = ((1ull << 52) - 1) / period_.value();
   SC_THREAD(run);
   all_domains().push_back(this);
+  eng_.set_dormancy(true);
 }
 
 ClockDomain::~ClockDomain() {
@@ -160,6 +161,7 @@ ClockDomain::~ClockDomain() {
 void ClockDomain::end_of_run() {
   const uint64_t tv = sc_core::sc_time_stamp().value();
   for (ClockDomain* d : all_domains()) {
+    d->eng_.settle();
     if (!d->sleeping_) continue;
     const uint64_t end = tv / d->period_.value() + 1;  // the first cycle whose edge is later
     if (end > d->eng_.cycle()) {
@@ -182,6 +184,7 @@ TlmMasterPort& ClockDomain::add_master(const std::string& name, unsigned max_out
 
 void ClockDomain::set_tracing(bool on) {
   tracing_ = on;
+  set_dormancy(dormancy_);
   if (on)
     for (auto& m : masters_) m->trace_channels();
 }
@@ -239,6 +242,7 @@ void ClockDomain::sync_to(uint64_t c) {
   const sc_time tc = time_of(c);
   const sc_time now = sc_core::sc_time_stamp();
   if (tc > now) {
+    eng_.settle();
     wait(tc - now);
     ++waits_;
     ++syncs;
@@ -292,6 +296,7 @@ void ClockDomain::run() {
     if (!barriers_.empty() && *barriers_.begin() <= c) {
       // A register access lands on this cycle: be there, and let it happen first.
       const sc_time tc = time_of(c);
+      eng_.settle();
       if (tc > now) {
         wait(tc - now);
         ++waits_;
@@ -312,6 +317,7 @@ void ClockDomain::run() {
         wake_ev_.notify(te > now ? te - now : SC_ZERO_TIME);
       }
       sleeping_ = true;
+      eng_.settle();
       wait(wake_ev_);
       ++waits_;
       sleeping_ = false;
@@ -354,6 +360,7 @@ void ClockDomain::run() {
       bool need = tracing_ || c - last_sync_cycle_ >= quantum_ || (bounded && tc >= horizon);
       for (size_t i = 0; !need && i < horizons_.size(); ++i) need = tc >= horizon_of(horizons_[i]);
       if (need) {
+        eng_.settle();
         wait(tc - now);
         ++waits_;
         ++syncs;

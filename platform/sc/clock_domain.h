@@ -138,12 +138,23 @@ class ClockDomain final : public sc_core::sc_module {
   void set_tracing(bool on);
   // Called after every stepped cycle while a timeline records (not only when tracing); the
   // hooks must not change the simulation.
-  void add_cycle_hook(std::function<void(uint64_t cycle)> f) { cycle_hooks_.push_back(std::move(f)); }
+  void add_cycle_hook(std::function<void(uint64_t cycle)> f) {
+    cycle_hooks_.push_back(std::move(f));
+    set_dormancy(dormancy_);
+  }
   void set_quantum(unsigned q) { quantum_ = q ? q : 1; }
   // Run-ahead (on by default): after a cycle that handed nothing to the outside, the next
   // cycles step without re-deciding, up to the first one that could need a wait. Off: every
   // cycle is decided on its own (the reference the run-ahead is tested against).
   void set_run_ahead(bool on) { run_ahead_ = on; }
+  // Dormancy of the cores (on by default, see Tickable): a core blocked only on a stream is not
+  // ticked until it changes. Off: every core is ticked every cycle (the reference the
+  // dormancy is tested against). Tracing and cycle hooks turn it off (they show each cycle's
+  // stall and starve flags). The sleepers' counters are settled before every wait.
+  void set_dormancy(bool on) {
+    dormancy_ = on;
+    eng_.set_dormancy(on && !tracing_ && cycle_hooks_.empty());
+  }
 
   // An input from outside arrived (register write, stream beat from another domain).
   void wake() { wake_ev_.notify(sc_core::SC_ZERO_TIME); }
@@ -238,6 +249,7 @@ class ClockDomain final : public sc_core::sc_module {
   uint64_t last_sync_cycle_ = 0;
   bool tracing_ = false;
   bool run_ahead_ = true;
+  bool dormancy_ = true;
 };
 
 }  // namespace zvp

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "cycle_engine.h"
 #include "stats.h"
 
 namespace zvp {
@@ -24,6 +25,10 @@ void AxisFifo::commit_slow() {
   visible_ = count_;
   if (count_ > max_occupancy) max_occupancy = count_;
   if (watch_) watch_(count_);
+  if (waiter_) {
+    waiter_->wake();
+    waiter_ = nullptr;
+  }
 }
 
 void AxisFifo::register_stats(StatsRegistry& reg, const std::string& prefix) const {

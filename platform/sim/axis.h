@@ -18,6 +18,7 @@
 namespace zvp {
 
 class StatsRegistry;
+class Tickable;
 
 struct AxisBeat {
   std::array<uint64_t, 8> data{};  // TDATA, up to 512 bits, lane 0 = bits 63..0
@@ -134,6 +135,16 @@ class AxisFifo {
 
   void register_stats(StatsRegistry& reg, const std::string& prefix) const;
 
+  // Dormancy (cycle_engine.h): `t` sleeps until the occupancy changes (a producer blocked by a
+  // full FIFO, a consumer by an empty one); the commit that changes it wakes `t`, which is
+  // ticked again from the next cycle, the first one the change is visible in.
+  void wake_on_change(Tickable* t) { waiter_ = t; }
+  // The stall / starve cycles of a sleeping producer / consumer, counted in bulk: n cycles in
+  // each of which it would have found the FIFO full / empty (one count per cycle, as
+  // note_stall() / note_starve()).
+  void add_stall_cycles(uint64_t n) { stall_cycles += n; }
+  void add_starve_cycles(uint64_t n) { starve_cycles += n; }
+
   // Called at the end of every cycle in which the occupancy changed, with the new occupancy
   // (the report's time series). It must not change the simulation.
   void set_level_watch(std::function<void(unsigned)> f) { watch_ = std::move(f); }
@@ -143,6 +154,7 @@ class AxisFifo {
   void commit_slow();
   const AxisBeat& shown_beat() const { return q_[size_ ? head_ : (head_ ? head_ - 1 : depth_ - 1)]; }
   std::function<void(unsigned)> watch_;
+  Tickable* waiter_ = nullptr;
   std::string name_;
   unsigned width_bytes_;
   unsigned depth_;

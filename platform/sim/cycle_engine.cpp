@@ -11,7 +11,8 @@ AxisFifo& CycleEngine::make_fifo(const std::string& name, unsigned width_bytes, 
 }
 
 void CycleEngine::step() {
-  for (Tickable* t : comps_) t->tick(cycle_);
+  for (Tickable* t : comps_)
+    if (!t->asleep_) t->tick(cycle_);
   for (AxisFifo* f : fifos_) f->commit();
   ++cycle_;
 }
@@ -36,7 +37,17 @@ uint64_t CycleEngine::run_until(const std::function<bool()>& done, uint64_t max_
     step();
     ++n;
   }
+  settle();
   return n;
+}
+
+void CycleEngine::set_dormancy(bool on) {
+  if (!on) settle();
+  dormancy_ = on;
+  for (Tickable* t : comps_) {
+    t->dormancy_ = on;
+    if (!on) t->asleep_ = false;
+  }
 }
 
 void VectorSource::tick(uint64_t cycle) {

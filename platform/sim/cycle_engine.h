@@ -30,11 +30,36 @@ class Tickable {
   // For an idle component: the earliest cycle it must be ticked again without any input (a
   // timer reaching its terminal count), kNever if none. The engine's owner does not skip it.
   virtual uint64_t next_event() const { return kNever; }
+
+  // Dormancy (a fast path, off unless the engine allows it): a component whose every cycle
+  // would only count the same stall or wait cycles until an input changes (a stream FIFO's
+  // occupancy, a register write) may fall asleep; the engine then does not tick it until
+  // wake(). It counts the cycles it slept in bulk, on its next tick or in settle(), so its
+  // counters equal those of the plain path once settled.
+  bool asleep() const { return asleep_; }
+  void wake() { asleep_ = false; }
+  // Brings the counters of the cycles before `cycle` it did not tick up to date (nothing else).
+  virtual void settle(uint64_t cycle) { (void)cycle; }
+  // Whether it may fall asleep at all (the engine settles only those).
+  virtual bool may_nap() const { return false; }
+  bool dormancy_allowed() const { return dormancy_; }
+
+ protected:
+  void fall_asleep() { asleep_ = true; }
+
+ private:
+  friend class CycleEngine;
+  bool asleep_ = false;
+  bool dormancy_ = false;  // set by the engine
 };
 
 class CycleEngine {
  public:
-  void add(Tickable* t) { comps_.push_back(t); }
+  void add(Tickable* t) {
+    comps_.push_back(t);
+    t->dormancy_ = dormancy_;
+    if (t->may_nap()) nappers_.push_back(t);
+  }
   void add(AxisFifo* f) { fifos_.push_back(f); }
   // Creates a FIFO owned by the engine and registers it.
   AxisFifo& make_fifo(const std::string& name, unsigned width_bytes, unsigned depth);
@@ -52,10 +77,22 @@ class CycleEngine {
 
   const std::vector<AxisFifo*>& fifos() const { return fifos_; }
 
+  // Dormancy (see Tickable): off by default; off, every component is ticked every cycle (the
+  // reference the dormancy is tested against). Turning it off wakes every component.
+  void set_dormancy(bool on);
+  bool dormancy() const { return dormancy_; }
+  // Every sleeping component's counters brought up to the current cycle (before anything
+  // outside the engine may read them).
+  void settle() {
+    for (Tickable* t : nappers_) t->settle(cycle_);
+  }
+
  private:
   uint64_t cycle_ = 0;
   std::vector<Tickable*> comps_;
+  std::vector<Tickable*> nappers_;  // the components that may fall asleep
   std::vector<AxisFifo*> fifos_;
+  bool dormancy_ = false;
   std::vector<std::unique_ptr<AxisFifo>> owned_;
 };
 

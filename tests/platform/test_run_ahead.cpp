@@ -2,6 +2,8 @@
 // system decided cycle by cycle: two copies of one system in one simulation, one with the
 // run-ahead on and one with it off, on seeded random back-pressure, starvation, memory latency
 // and register accesses. Every cycle, beat, stall counter, datum and interrupt edge must agree.
+// The same comparison for the dormancy of the DMA channels (a channel blocked on its stream is
+// not stepped and counts its cycles in bulk): dormancy on against off, both running ahead.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -214,11 +216,12 @@ struct System {
   sc_core::sc_signal<bool> irq_mm2s, irq_s2mm;
   std::vector<AxisFifo*> fifos;
 
-  System(const std::string& n, const Params& p, bool run_ahead)
+  System(const std::string& n, const Params& p, bool run_ahead, bool dormancy = false)
       : irq_mm2s((n + "_irq_mm2s").c_str()), irq_s2mm((n + "_irq_s2mm").c_str()) {
     const sc_time look(20, SC_NS);
     dom = std::make_unique<ClockDomain>((n + "_pl").c_str(), 150.0, p.quantum);
     dom->set_run_ahead(run_ahead);
+    dom->set_dormancy(dormancy);
     CycleEngine& e = dom->engine();
     AxisFifo& mm2s = e.make_fifo("mm2s", 8, p.depth);
     AxisFifo& h0 = e.make_fifo("h0", 4, p.depth);
@@ -266,12 +269,21 @@ struct System {
   }
 };
 
-void expect_same(const System& a, const System& b, const Params& p) {
+// `a` uses the fast path under test, `b` is the reference.
+void expect_same(const System& a, const System& b, const Params& p, bool dormancy = false) {
   // The reference did its work (the comparison is not between two runs that did nothing).
   ASSERT_EQ(b.sink->got.size(), size_t(p.xfers) * p.bytes / 8);
   ASSERT_EQ(b.src->sent, p.in_beats);
-  EXPECT_GT(a.dom->run_ahead_cycles, 0u);
-  EXPECT_EQ(b.dom->run_ahead_cycles, 0u);
+  if (dormancy) {
+    EXPECT_GT(a.dma->core.napped_cycles, 0u);
+    EXPECT_GT(a.dma->core.sleeps, 0u);
+    EXPECT_EQ(b.dma->core.napped_cycles, 0u);
+    EXPECT_EQ(a.dom->run_ahead_cycles, b.dom->run_ahead_cycles);
+    EXPECT_EQ(a.dom->syncs, b.dom->syncs);
+  } else {
+    EXPECT_GT(a.dom->run_ahead_cycles, 0u);
+    EXPECT_EQ(b.dom->run_ahead_cycles, 0u);
+  }
   EXPECT_EQ(a.dom->active_cycles, b.dom->active_cycles);
   EXPECT_EQ(a.dom->skipped_cycles, b.dom->skipped_cycles);
   EXPECT_EQ(a.sink->cycles, b.sink->cycles);
@@ -315,6 +327,7 @@ void run(const Params& p) {
   expect_same(a, b, p);
 }
 
+
 }  // namespace
 
 TEST(RunAhead, EqualsSteppingUnderRandomBackPressure) {
@@ -348,4 +361,26 @@ TEST(RunAhead, EqualsSteppingWithQuantumSevenAndAnUnstableHorizon) {
   p.quantum = 7;
   p.unstable_horizon = true;
   run(p);
+}
+
+// Dormancy: a slow sink keeps the MM2S channel blocked on its full stream, a sparse source
+// leaves the S2MM channel waiting; the driver's register writes wake a sleeping core. Three
+// systems of different FIFO depths, quanta and horizons, each with dormancy on and off, in one
+// simulation.
+TEST(Dormancy, EqualsTickingEveryCycleUnderRandomBackPressure) {
+  // seed, depth, quantum, sink_pct, src_pct, xfers, bytes, in_beats, unstable_horizon
+  const std::vector<Params> ps = {{53, 4, 64, 20, 10, 3, 2048, 300, false},
+                                  {59, 1, 7, 35, 5, 3, 2048, 300, false},
+                                  {61, 16, 64, 90, 4, 5, 2048, 300, true}};
+  std::vector<std::unique_ptr<System>> on, off;
+  for (const Params& p : ps) {
+    const std::string n = std::to_string(p.seed);
+    on.push_back(std::make_unique<System>("dormant" + n, p, true, true));
+    off.push_back(std::make_unique<System>("awake" + n, p, true, false));
+  }
+  sc_core::sc_start(sc_time(200, sc_core::SC_US));
+  for (size_t i = 0; i < ps.size(); ++i) {
+    SCOPED_TRACE("seed " + std::to_string(ps[i].seed));
+    expect_same(*on[i], *off[i], ps[i], true);
+  }
 }
