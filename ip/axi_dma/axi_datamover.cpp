@@ -229,9 +229,12 @@ void Mm2sMover::step(uint64_t cycle) {
       // Written in place: the TDATA words of the stream's width are cleared (bytes beyond n are
       // zero), the words above it are never written by this mover and stay zero.
       AxisBeat& b = out_->push_slot();
-      b.data[0] = 0;
-      for (unsigned w = 1; w < strm_words_; ++w) b.data[w] = 0;
-      fifo_.pop(reinterpret_cast<uint8_t*>(b.data.data()), n);
+      if (strm_words_ == 1) {
+        b.data[0] = fifo_.pop_word(n);
+      } else {
+        for (unsigned w = 0; w < strm_words_; ++w) b.data[w] = 0;
+        fifo_.pop(reinterpret_cast<uint8_t*>(b.data.data()), n);
+      }
       b.keep = keep_mask(n);
       b.last = c.tlast && strm_left_ == n;
       b.user = (c.sof && strm_first_) ? 1u : 0u;

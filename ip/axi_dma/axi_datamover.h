@@ -11,6 +11,7 @@
 // with drain_responses(), which hands every completed request back to the mover that issued it.
 #pragma once
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,23 @@ class ByteRing {
     buf_[tail_] = b;
     if (++tail_ == buf_.size()) tail_ = 0;
     ++size_;
+  }
+  // Pops n <= 8 bytes as the TDATA word they form (byte i in bits 8i+7..8i, the bytes above n
+  // zero): what pop() into a zeroed word gives.
+  uint64_t pop_word(size_t n) {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (head_ + 8 <= buf_.size()) {  // one load; the bytes past n are masked off
+      uint64_t w;
+      std::memcpy(&w, buf_.data() + head_, 8);
+      head_ += n;
+      if (head_ == buf_.size()) head_ = 0;
+      size_ -= n;
+      return n >= 8 ? w : w & ((uint64_t{1} << (8 * n)) - 1);
+    }
+#endif
+    uint64_t w = 0;
+    pop(reinterpret_cast<uint8_t*>(&w), n);
+    return w;
   }
   void pop(uint8_t* p, size_t n) {
     if (n <= 8 && head_ + n <= buf_.size()) {  // a stream beat of up to 64 bits, not wrapping

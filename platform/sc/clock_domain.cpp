@@ -192,6 +192,8 @@ void ClockDomain::set_tracing(bool on) {
 void ClockDomain::add_irq(std::function<bool()> probe, sc_core::sc_signal<bool>& out,
                           const RegBank* regs) {
   irqs_.push_back(Irq{std::move(probe), &out, false, regs, regs ? regs->version() - 1 : 0});
+  if (!regs || !regs->share_version(&irq_reg_changes_)) ++irqs_unshared_;
+  irq_reg_changes_seen_ = ~0ull;  // the new output is sampled after the next cycle
 }
 
 uint64_t ClockDomain::add_barrier(const sc_time& t) {
@@ -255,23 +257,30 @@ bool ClockDomain::after_cycle(uint64_t c) {
     for (auto& f : cycle_hooks_) f(c);
   const bool unsent = unsent_bursts_ != 0;
   bool irq_change = false;
-  for (auto& q : irqs_) {
-    if (q.regs) {
-      const uint64_t v = q.regs->version();
-      if (v == q.seen) continue;  // the registers it is a function of did not change
-      if (q.probe() == q.last) {
-        q.seen = v;
+  // No register an output is a function of changed since every output was sampled: skip.
+  const uint64_t marks = irq_reg_changes_;
+  if (irqs_unshared_ != 0 || marks != irq_reg_changes_seen_) {
+    irq_reg_changes_seen_ = marks;
+    for (auto& q : irqs_) {
+      if (q.regs) {
+        const uint64_t v = q.regs->version();
+        if (v == q.seen) continue;  // the registers it is a function of did not change
+        if (q.probe() == q.last) {
+          q.seen = v;
+          continue;
+        }
+      } else if (q.probe() == q.last) {
         continue;
       }
-    } else if (q.probe() == q.last) {
-      continue;
+      irq_change = true;
     }
-    irq_change = true;
+    if (irq_change) irq_reg_changes_seen_ = ~0ull;  // sampled again after the sync below
   }
   if (!unsent && !irq_change && !tracing_) return true;
   sync_to(c);
   for (auto& m : masters_)
     if (m->has_unsent()) m->send_all();
+  const uint64_t marks2 = irq_reg_changes_;
   for (auto& q : irqs_) {  // after the wait: what the kernel did meanwhile counts too
     if (q.regs && q.regs->version() == q.seen) continue;
     const bool v = q.probe();
@@ -284,6 +293,7 @@ bool ClockDomain::after_cycle(uint64_t c) {
       ++waits_;  // a bound that depends on the domain's own lines (ZynqPs) is asked again
     }
   }
+  irq_reg_changes_seen_ = marks2;
   if (tracing_)
     for (auto& f : trace_hooks_) f();
   return false;

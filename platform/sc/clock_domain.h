@@ -219,6 +219,11 @@ class ClockDomain final : public sc_core::sc_module {
     uint64_t seen;  // regs->version() when last sampled
   };
   std::vector<Irq> irqs_;
+  // Changes of the registers the interrupt outputs are functions of (RegBank::share_version),
+  // and their count when every output was last sampled; outputs without registers (or whose
+  // bank counts into another domain) are sampled after every cycle.
+  uint64_t irq_reg_changes_ = 0, irq_reg_changes_seen_ = ~0ull;
+  unsigned irqs_unshared_ = 0;
   std::vector<std::function<void()>> trace_hooks_;
   std::vector<std::function<void(uint64_t)>> cycle_hooks_;
   sc_core::sc_event wake_ev_, barrier_ev_;

@@ -48,8 +48,20 @@ class RegBank {
   // Changes whenever a stored value may have changed (a write, set(), reset()): whoever derives
   // something from the registers alone (an interrupt output) re-derives it only then.
   uint64_t version() const { return version_; }
+  // Also counts every change of version() into *c (one observer, e.g. the clock domain that
+  // samples interrupt outputs of several banks: nothing to sample while *c holds). False when
+  // another counter is attached already.
+  bool share_version(uint64_t* c) const {
+    if (shared_ && shared_ != c) return false;
+    shared_ = c;
+    return true;
+  }
 
  private:
+  void bump(uint64_t n) {
+    version_ += n;
+    if (shared_) *shared_ += n;
+  }
   struct Reg {
     RegDef def;
     uint32_t value = 0;
@@ -66,6 +78,7 @@ class RegBank {
   std::vector<Reg> regs_;
   std::vector<int32_t> index_;  // word offset -> position in regs_, or -1
   uint64_t version_ = 0;
+  mutable uint64_t* shared_ = nullptr;
 };
 
 inline void RegBank::add(uint32_t offset, RegDef def) {
@@ -85,7 +98,7 @@ inline void RegBank::add(uint32_t offset, RegDef def) {
 }
 
 inline void RegBank::reset() {
-  ++version_;
+  bump(1);
   for (auto& r : regs_) r.value = r.def.reset;
 }
 
@@ -117,7 +130,7 @@ inline RegStatus RegBank::write(uint32_t offset, uint32_t value, uint32_t byte_s
   uint32_t wmask = d.rw_mask & ~d.w1c_mask & lanes;
   v = (v & ~wmask) | (value & wmask);
   r.value = v;
-  ++version_;
+  bump(1);
   if (d.on_write) d.on_write(r.value, value);
   return RegStatus::Ok;
 }
@@ -129,7 +142,7 @@ inline uint32_t RegBank::get(uint32_t offset) const {
 
 inline void RegBank::set(uint32_t offset, uint32_t value) {
   if (Reg* r = find(offset)) {
-    version_ += r->value != value;
+    bump(r->value != value);
     r->value = value;
   }
 }
