@@ -305,13 +305,9 @@ void AxiDmaCore::settle(uint64_t cycle) {
   if (s2mm_nap_.on) settle_nap(s2mm_nap_, true, cycle);
 }
 
-bool AxiDmaCore::wake_nap(Nap& n, bool s2mm, uint64_t cycle) {
-  const bool changed = s2mm ? s2mm_mover_.stream()->can_pop() : mm2s_mover_.stream()->can_push();
-  if (!changed && regs_.version() == n.version && !reset_pending_ && dormancy_allowed())
-    return false;
+void AxiDmaCore::end_nap(Nap& n, bool s2mm, uint64_t cycle) {
   settle_nap(n, s2mm, cycle);
   n.on = false;
-  return true;
 }
 
 void AxiDmaCore::maybe_nap(uint64_t cycle) {
@@ -360,7 +356,8 @@ void AxiDmaCore::tick(uint64_t cycle) {
   // unless the other one works.
   bool blocked = false, napping = false, working = false;
   if (mm2s_.present) {
-    if (!mm2s_nap_.on || wake_nap(mm2s_nap_, false, cycle)) {
+    if (mm2s_nap_.on && nap_over(mm2s_nap_, false)) end_nap(mm2s_nap_, false, cycle);
+    if (!mm2s_nap_.on) {
       step_mm2s(cycle);
       if (mm2s_mover_.stalled_now()) blocked = true;
       else working = mm2s_mover_.active();
@@ -369,7 +366,8 @@ void AxiDmaCore::tick(uint64_t cycle) {
     }
   }
   if (s2mm_.present) {
-    if (!s2mm_nap_.on || wake_nap(s2mm_nap_, true, cycle)) {
+    if (s2mm_nap_.on && nap_over(s2mm_nap_, true)) end_nap(s2mm_nap_, true, cycle);
+    if (!s2mm_nap_.on) {
       step_s2mm(cycle);
       if (s2mm_mover_.starved_now()) blocked = true;
       else working |= s2mm_mover_.active();
@@ -382,9 +380,10 @@ void AxiDmaCore::tick(uint64_t cycle) {
 
 bool AxiDmaCore::idle() const {
   if (reset_pending_) return false;
-  for (const Chan* c : {&mm2s_, &s2mm_})
-    if (c->present && (c->busy || c->start_pending || c->st == State::Stopping)) return false;
-  return true;
+  auto busy = [](const Chan& c) {
+    return c.present && (c.busy || c.start_pending || c.st == State::Stopping);
+  };
+  return !busy(mm2s_) && !busy(s2mm_);
 }
 
 void AxiDmaCore::register_stats(StatsRegistry& reg, const std::string& p) const {

@@ -94,9 +94,14 @@ class AxiDmaCore final : public Tickable {
     uint64_t version = 0;      // regs_.version() when it began
   };
   void settle_nap(Nap& n, bool s2mm, uint64_t cycle);
-  // Ends the channel's nap when its stream changed, a register was written or dormancy is off;
-  // true when the channel is to be stepped in this cycle.
-  bool wake_nap(Nap& n, bool s2mm, uint64_t cycle);
+  // Ends a nap: its cycles before `cycle` counted, the channel stepped again from `cycle`.
+  void end_nap(Nap& n, bool s2mm, uint64_t cycle);
+  // Whether the nap is over: its stream changed, a register was written, a reset is pending or
+  // dormancy is off (checked in every cycle of a nap, so inline).
+  bool nap_over(const Nap& n, bool s2mm) const {
+    const bool changed = s2mm ? s2mm_mover_.stream()->can_pop() : mm2s_mover_.stream()->can_push();
+    return changed || regs_.version() != n.version || reset_pending_ || !dormancy_allowed();
+  }
   void maybe_nap(uint64_t cycle);
   void build_regs();
   void on_cr_write(Chan& c, uint32_t stored);
