@@ -5,6 +5,9 @@
 #include <cstring>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "ip/cnn_reconf/cnn_reconf_dots.h"
 #include "ip/cnn_simd/cnn_ref.h"
@@ -23,20 +26,26 @@ namespace {
 constexpr unsigned kOfmapsStoreLatency = 2;  // partial-sum memory read + accumulator DSP
 constexpr unsigned kReluLatency = 1;         // ReLU + quantization register
 unsigned ceil_div(uint64_t a, uint64_t b) { return static_cast<unsigned>((a + b - 1) / b); }
-// One RegArray word of T_M = 1, 2, 4 or 8 values, as fixed-size copies.
-inline void copy_word(int16_t* dst, const int16_t* src, unsigned tm) {
-  switch (tm) {
-    case 8:
-      std::memcpy(dst, src, 16);
-      break;
-    case 4:
-      std::memcpy(dst, src, 8);
-      break;
-    case 2:
-      std::memcpy(dst, src, 4);
-      break;
-    default:
-      *dst = *src;
+// n bytes (n >= 2, even) of distinct buffers as fixed-size moves, the last one ending at n
+// (it may overlap the one before).
+inline void copy_small(int16_t* dst, const int16_t* src, size_t n) {
+  char* d = reinterpret_cast<char*>(dst);
+  const char* s = reinterpret_cast<const char*>(src);
+  auto mv = [&](size_t at, auto chunk) { std::memcpy(d + at, s + at, sizeof chunk); };
+  struct B16 {
+    char b[16];
+  };
+  if (n >= 16) {
+    for (size_t at = 0; at + 16 < n; at += 16) mv(at, B16{});
+    mv(n - 16, B16{});
+  } else if (n >= 8) {
+    mv(0, uint64_t{});
+    mv(n - 8, uint64_t{});
+  } else if (n >= 4) {
+    mv(0, uint32_t{});
+    mv(n - 4, uint32_t{});
+  } else {
+    mv(0, uint16_t{});
   }
 }
 }  // namespace
@@ -272,14 +281,20 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
   // Dot-product banks in RegArray order: coefficient (s, t, m) at line K-1-s, word K-1-t.
   ra_len_ = len;
   ra_pad_len_ = (len + 15) / 16 * 16;
+  // The host's byte kernel for this shape takes its coefficients as int8 in the quad layout.
+  dots_bytes_ = cfg_.plain_dots ? nullptr : cr::ce_dots_bytes_for(ra_pad_len_, cfg_.t_n);
   kdot_dest_.assign(k_block_bytes_, 0);
   kdot_m_.assign(k_block_bytes_, 0);
   for (unsigned b = 0; b < k_block_bytes_; ++b) {
     const unsigned n = b / len, rem = b % len, st = rem / tm_, m = rem % tm_, s = st / l.k, t = st % l.k;
-    kdot_dest_[b] = static_cast<uint16_t>(n * ra_pad_len_ + ((l.k - 1 - s) * l.k + (l.k - 1 - t)) * tm_ + m);
+    const unsigned i = ((l.k - 1 - s) * l.k + (l.k - 1 - t)) * tm_ + m;
+    kdot_dest_[b] = static_cast<uint16_t>(dots_bytes_ ? cr::quad_index(n, i, cfg_.t_n) : n * ra_pad_len_ + i);
     kdot_m_[b] = static_cast<uint8_t>(m);
   }
-  for (auto& bank : kdot_) bank.assign(static_cast<size_t>(cfg_.t_n) * ra_pad_len_, 0);
+  for (unsigned i = 0; i < 2; ++i) {
+    kdot_[i].assign(dots_bytes_ ? 0 : size_t{cfg_.t_n} * ra_pad_len_, 0);
+    kbytes_[i].assign(dots_bytes_ ? cr::quad_size(ra_pad_len_, cfg_.t_n) : 0, 0);
+  }
   bord_.assign(ra_pad_len_, 0);
   for (auto& bank : kbank_) std::fill(bank.begin(), bank.end(), int16_t{0});
   kbank_full_[0] = kbank_full_[1] = false;
@@ -302,6 +317,18 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
   ws_ = ws_mg_ = ws_ng_ = wr_ = wc_ = 0;
   windows_issued_ = 0;
   update_window_need();
+  // Output rows and columns whose windows lie inside the ifmap (no padding, no neighbouring frame).
+  macs_per_window_ = uint64_t{tm_} * kk_ * cfg_.t_n;
+  row_inside_.assign(ho_, 0);
+  col_inside_.assign(wo_, 0);
+  for (unsigned i = 0; i < ho_; ++i) {
+    const int y0 = static_cast<int>(i * l.stride) - static_cast<int>(l.pad);
+    row_inside_[i] = y0 >= 0 && y0 + static_cast<int>(l.k) <= static_cast<int>(l.h);
+  }
+  for (unsigned i = 0; i < wo_; ++i) {
+    const int x0 = static_cast<int>(i * l.stride) - static_cast<int>(l.pad);
+    col_inside_[i] = x0 >= 0 && x0 + static_cast<int>(l.k) <= static_cast<int>(l.w);
+  }
 
   // Pipeline.
   lat_cm_ = cr::ConvMacNetlist(pat, false).latency();
@@ -323,22 +350,30 @@ void CnnReconfCore::begin_layer(uint64_t cycle) {
 }
 
 void CnnReconfCore::load_kernels() {
-  // Bank kl_step_ % 2 is free once every window of step kl_step_ - 2 has left the buffer.
-  if (kl_step_ >= steps_ || (kl_step_ >= 2 && ws_ + 2 <= kl_step_)) return;
   const unsigned bank = kl_step_ & 1;
-  if (kbank_full_[bank]) return;
-  AxisBeat b;
-  if (!kin_.try_pop(b)) return;
+  if (!kin_.can_pop()) {
+    kin_.note_starve();
+    return;
+  }
+  const AxisBeat& b = kin_.pop_ref();
   ++kernel_beats;
   int16_t* dst = kbank_[bank].data();
-  int16_t* dot = kdot_[bank].data();
   const unsigned n = std::min(8u, k_block_bytes_ - kl_bytes_);
   // Ifmaps beyond M in the last group read as zero: their coefficients count as zero.
   const unsigned mv = kl_step_ % mgs_ == mgs_ - 1 ? m_last_ : tm_;
-  for (unsigned i = 0; i < n; ++i) {
-    const int16_t v = static_cast<int8_t>(b.data[0] >> (8 * i));
-    dst[kdest_[kl_bytes_ + i]] = v;
-    dot[kdot_dest_[kl_bytes_ + i]] = kdot_m_[kl_bytes_ + i] < mv ? v : int16_t{0};
+  // Only the evaluation in use reads its bank: the ConvMAC slots (netlist_eval) or the dot
+  // products' coefficients (int8 for the byte kernel).
+  const uint64_t d = b.data[0];
+  const uint16_t* kd = &kdot_dest_[kl_bytes_];
+  const uint8_t* km = &kdot_m_[kl_bytes_];
+  if (cfg_.netlist_eval) {
+    for (unsigned i = 0; i < n; ++i) dst[kdest_[kl_bytes_ + i]] = static_cast<int8_t>(d >> (8 * i));
+  } else if (dots_bytes_) {
+    int8_t* kb = kbytes_[bank].data();
+    for (unsigned i = 0; i < n; ++i) kb[kd[i]] = km[i] < mv ? static_cast<int8_t>(d >> (8 * i)) : int8_t{0};
+  } else {
+    int16_t* kp = kdot_[bank].data();
+    for (unsigned i = 0; i < n; ++i) kp[kd[i]] = km[i] < mv ? int16_t{static_cast<int8_t>(d >> (8 * i))} : int16_t{0};
   }
   kl_bytes_ += 8;
   if (kl_bytes_ >= k_block_bytes_) {
@@ -348,62 +383,89 @@ void CnnReconfCore::load_kernels() {
   }
 }
 
-bool CnnReconfCore::next_position(int16_t* dst) {
+template <unsigned TM>
+void CnnReconfCore::take_position_tm(int16_t* dst) {
   if (cur_left_ == 0) {
-    AxisBeat beat;
-    if (!in_.try_pop(beat)) return false;
+    const AxisBeat& beat = in_.pop_ref();
     ++in_beats;
-    if (ppb_ == 1) {  // T_M = 8: the beat is the position
-      for (unsigned i = 0; i < 8; ++i) dst[i] = static_cast<uint8_t>(beat.data[0] >> (8 * i));
+    // The beat's eight bytes, one int16 each: the position itself (T_M = 8) or cur_.
+    const uint64_t d = beat.data[0];
+    int16_t* bytes = TM == 8 ? dst : cur_;
+#if defined(__SSE2__)
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(bytes),
+                     _mm_unpacklo_epi8(_mm_cvtsi64_si128(static_cast<long long>(d)), _mm_setzero_si128()));
+#else
+    for (unsigned i = 0; i < 8; ++i) bytes[i] = static_cast<uint8_t>(d >> (8 * i));
+#endif
+    if (TM == 8) {  // the beat is the position
       if (++pos_in_frame_ == frame_) pos_in_frame_ = 0;
-      return true;
+      return;
     }
-    for (unsigned i = 0; i < 8; ++i) cur_[i] = static_cast<uint8_t>(beat.data[0] >> (8 * i));
     cur_left_ = ppb_;
     cur_idx_ = 0;
   }
-  // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group (eight
-  // values copied, the T_M of them used; cur_ is padded).
-  std::memcpy(dst, cur_ + cur_idx_ * tm_, 8 * sizeof(int16_t));
+  // Position p of a beat: bytes p*T_M .. p*T_M + T_M-1, one per ifmap of the group.
+  std::memcpy(dst, cur_ + cur_idx_ * TM, TM * sizeof(int16_t));
   ++cur_idx_;
   --cur_left_;
   if (++pos_in_frame_ == frame_) {  // a frame ends with its own (possibly partial) beat
     pos_in_frame_ = 0;
     cur_left_ = 0;
   }
+}
+
+bool CnnReconfCore::next_position(int16_t* dst) {
+  if (cur_left_ == 0 && !in_.can_pop()) {
+    in_.note_starve();
+    return false;
+  }
+  switch (tm_) {
+    case 8:
+      take_position_tm<8>(dst);
+      break;
+    case 4:
+      take_position_tm<4>(dst);
+      break;
+    case 2:
+      take_position_tm<2>(dst);
+      break;
+    default:
+      take_position_tm<1>(dst);
+  }
   return true;
 }
 
-void CnnReconfCore::shift(const int16_t* pos) {
-  const unsigned k = lp_.k, tm = tm_, line = k * tm;
-  if (ra_off_ < tm) {
+template <unsigned TM>
+int16_t* CnnReconfCore::shift_room_tm() {
+  const unsigned k = lp_.k, line = k * TM;
+  if (ra_off_ < TM) {
     std::memmove(&ra_buf_[ra_top_], &ra_buf_[ra_off_], ra_len_ * sizeof(int16_t));
     ra_off_ = ra_top_;
   }
   // Every word moves one position up: word K-1 of line l (its line output) becomes word 0 of
   // line l+1, the last word of line K-1 leaves.
-  ra_off_ -= tm;
+  ra_off_ -= TM;
   int16_t* ra = &ra_buf_[ra_off_];
   if (lsb_depth_ > 0) {
     // One read and one write at the pointer: the word read was written W-K shifts ago. The line
     // outputs, concatenated, are the write word; slice l-1 of the read word enters line l.
     int16_t* word = &lsb_[static_cast<size_t>(lsb_ptr_) * lsbw_];
     for (unsigned l = 1; l < k; ++l) {
-      int16_t tmp[8];
-      copy_word(tmp, ra + l * line, tm);
-      copy_word(ra + l * line, word + (l - 1) * tm, tm);
-      copy_word(word + (l - 1) * tm, tmp, tm);
+      int16_t tmp[TM];
+      std::memcpy(tmp, ra + l * line, sizeof tmp);
+      std::memcpy(ra + l * line, word + (l - 1) * TM, sizeof tmp);
+      std::memcpy(word + (l - 1) * TM, tmp, sizeof tmp);
     }
     if (++lsb_ptr_ == lsb_depth_) {
       lsb_ptr_ = 0;
       ++lsb_wraps_;
     }
   }  // W = K: the lines follow each other directly
-  copy_word(ra, pos, tm);
   ++shifted_;
+  return ra;
 }
 
-void CnnReconfCore::update_window_need() {
+inline void CnnReconfCore::update_window_need() {
   // Newest position of the window of output (wr_, wc_): its bottom-right value, or the last
   // column of the row when the window reaches into the right padding.
   const unsigned k = lp_.k, s = lp_.stride, p = lp_.pad;
@@ -412,7 +474,7 @@ void CnnReconfCore::update_window_need() {
   need_ = ws_ * frame_ + uint64_t{i} * lp_.w + j;
 }
 
-void CnnReconfCore::advance_window_pointer() {
+inline void CnnReconfCore::advance_window_pointer() {
   ++windows_issued_;
   if (++wc_ >= wo_) {
     wc_ = 0;
@@ -430,19 +492,59 @@ void CnnReconfCore::advance_window_pointer() {
   update_window_need();
 }
 
-void CnnReconfCore::issue_window(uint64_t cycle) {
-  const int st = static_cast<int>(lp_.stride), pd = static_cast<int>(lp_.pad);
-  const int w = static_cast<int>(lp_.w);
-  const int y0 = static_cast<int>(wr_) * st - pd, x0 = static_cast<int>(wc_) * st - pd;
-  const int j = std::min(x0 + static_cast<int>(lp_.k) - 1, w - 1);
+// The same masking as convmac_window over the RegArray: window row s is line K-1-s, column t
+// (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line, so a row's
+// valid columns are one contiguous range of words in both, the coefficients d = x0+K-1-j words
+// further (the right padding). A window inside the ifmap is one dot product per CE over the
+// RegArray as it stands; a border window's valid words are copied to where their coefficients
+// are, in a zeroed copy (bord_), and go through the same kernel. Each CE's total in out[n] (the
+// sums are exact in 32 bits: see cnn_reconf_dots.h).
+template <unsigned TM>
+void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
+  const int k = static_cast<int>(lp_.k), line = k * static_cast<int>(TM);
+  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
+  const unsigned len = ra_pad_len_;
+  const int16_t* ra = this->ra();
+  const unsigned bank = ws_ & 1;
+  const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
+  const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
+  if (s_lo == 0 && s_hi == k - 1 && t_lo == 0 && t_hi == k - 1) {  // the whole window is inside
+    ce_dots(ra, bank, out);
+    return;
+  }
+  if (s_lo > s_hi || t_lo > t_hi) {
+    std::fill_n(out, cfg_.t_n, int32_t{0});
+    return;
+  }
+  int16_t* bd = bord_.data();
+  for (unsigned i = 0; i < len; i += 16) std::memset(bd + i, 0, 16 * sizeof(int16_t));  // len: multiple of 16
+  const int d = x0 + k - 1 - j, q_lo = k - 1 - t_hi, words = t_hi - t_lo + 1;
+  for (int s = s_lo; s <= s_hi; ++s) {
+    const int l = (k - 1 - s) * line;
+    int16_t* dst = bd + l + q_lo * static_cast<int>(TM);
+    const int16_t* src = ra + l + (q_lo - d) * static_cast<int>(TM);
+    copy_small(dst, src, static_cast<size_t>(words) * TM * sizeof(int16_t));
+  }
+  ce_dots(bd, bank, out);
+}
+
+template <unsigned TM>
+void CnnReconfCore::issue_window_tm(uint64_t cycle) {
   int32_t* out = &vals_[static_cast<size_t>(head_) * cfg_.t_n];
-  if (cfg_.netlist_eval)
-    convmac_window(y0, x0, j, ws_mg_ == mgs_ - 1 ? m_last_ : tm_, out);
-  else
-    dot_window(y0, x0, j, out);
+  if (!cfg_.netlist_eval && row_inside_[wr_] && col_inside_[wc_]) {
+    ce_dots(ra(), ws_ & 1, out);  // one dot product over the RegArray as it stands
+  } else {
+    const int st = static_cast<int>(lp_.stride), pd = static_cast<int>(lp_.pad);
+    const int w = static_cast<int>(lp_.w);
+    const int y0 = static_cast<int>(wr_) * st - pd, x0 = static_cast<int>(wc_) * st - pd;
+    const int j = std::min(x0 + static_cast<int>(lp_.k) - 1, w - 1);
+    if (cfg_.netlist_eval)
+      convmac_window(y0, x0, j, ws_mg_ == mgs_ - 1 ? m_last_ : tm_, out);
+    else
+      dot_window<TM>(y0, x0, j, out);
+  }
   Token& t = ring_[head_];
   t.valid = true;
-  t.step = ws_;
   t.mg = ws_mg_;
   t.ng = ws_ng_;
   t.r = wr_;
@@ -453,7 +555,7 @@ void CnnReconfCore::issue_window(uint64_t cycle) {
     first_win_advance_ = advances_;
   }
   ++windows;
-  macs += uint64_t{tm_} * kk_ * cfg_.t_n;
+  macs += macs_per_window_;
   advance_window_pointer();
 }
 
@@ -501,40 +603,6 @@ void CnnReconfCore::convmac_window(int y0, int x0, int j, unsigned mv, int32_t* 
 }
 
 
-// The same masking as convmac_window over the RegArray: window row s is line K-1-s, column t
-// (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line, so a row's
-// valid columns are one contiguous range of words in both, the coefficients d = x0+K-1-j words
-// further (the right padding). A window inside the ifmap is one dot product per CE over the
-// RegArray as it stands; a border window's valid words are copied to where their coefficients
-// are, in a zeroed copy (bord_), and go through the same kernel. Each CE's total in out[n] (the
-// sums are exact in 32 bits: see cnn_reconf_dots.h).
-void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
-  const int k = static_cast<int>(lp_.k), tm = static_cast<int>(tm_), line = k * tm;
-  const int h = static_cast<int>(lp_.h), w = static_cast<int>(lp_.w);
-  const unsigned tn = cfg_.t_n, len = ra_pad_len_;
-  const int16_t* ra = this->ra();
-  const int16_t* bank = kdot_[ws_ & 1].data();
-  const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
-  const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
-  if (s_lo == 0 && s_hi == k - 1 && t_lo == 0 && t_hi == k - 1) {  // the whole window is inside
-    cr::ce_dots_padded(ra, bank, len, len, tn, out);
-    return;
-  }
-  if (s_lo > s_hi || t_lo > t_hi) {
-    std::fill_n(out, tn, int32_t{0});
-    return;
-  }
-  int16_t* bd = bord_.data();
-  std::fill_n(bd, len, int16_t{0});
-  const int d = x0 + k - 1 - j, q_lo = k - 1 - t_hi;
-  const size_t bytes = static_cast<size_t>((t_hi - t_lo + 1) * tm) * sizeof(int16_t);
-  for (int s = s_lo; s <= s_hi; ++s) {
-    const int l = (k - 1 - s) * line;
-    std::memcpy(bd + l + q_lo * tm, ra + l + (q_lo - d) * tm, bytes);
-  }
-  cr::ce_dots_padded(bd, bank, len, len, tn, out);
-}
-
 void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, unsigned ng) {
   const unsigned tn = cfg_.t_n;
   unsigned orow = rr, ocol = cc;
@@ -565,9 +633,56 @@ void CnnReconfCore::output_value(const uint8_t* v, unsigned rr, unsigned cc, uns
   out_valid_ = true;
 }
 
+#if defined(__SSE2__)
+// T_N = 2, 4 or 8 totals in at most two 4-lane vectors; ReLU, shift and clamp by saturating packs
+// (x <= 0 -> 0, above 255 -> 255).
+template <unsigned TN>
+void CnnReconfCore::finalize_tn(const Token& t, const int32_t* sums) {
+  static_assert(TN == 2 || TN == 4 || TN == 8, "T_N of the vector path");
+  auto load = [](const int32_t* p) {
+    return TN == 2 ? _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p))
+                   : _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  };
+  auto store = [](int32_t* p, __m128i v) {
+    if (TN == 2)
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(p), v);
+    else
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(p), v);
+  };
+  int32_t* mem = &ofm_[(static_cast<size_t>(t.r) * wo_ + t.c) * TN];
+  __m128i lo = load(sums), hi = TN == 8 ? load(sums + 4) : _mm_setzero_si128();
+  if (t.mg != 0) {
+    lo = _mm_add_epi32(lo, load(mem));
+    if (TN == 8) hi = _mm_add_epi32(hi, load(mem + 4));
+  }
+  if (t.mg + 1 < mgs_) {
+    store(mem, lo);
+    if (TN == 8) store(mem + 4, hi);
+    return;
+  }
+  const __m128i sh = _mm_cvtsi32_si128(static_cast<int>(lp_.shift));
+  const __m128i q16 = _mm_packs_epi32(_mm_sra_epi32(lo, sh), _mm_sra_epi32(hi, sh));
+  alignas(16) uint8_t q[16];
+  _mm_store_si128(reinterpret_cast<__m128i*>(q), _mm_packus_epi16(q16, q16));
+  output_value(q, t.r, t.c, t.ng);
+}
+#endif
+
 void CnnReconfCore::finalize(const Token& t, const int32_t* sums) {
   // Ofmaps store: pixel-wise accumulation over the ifmap groups; the last group goes on to ReLU.
   const unsigned tn = cfg_.t_n, mg = t.mg, ng = t.ng;
+#if defined(__SSE2__)
+  switch (tn) {
+    case 8:
+      return finalize_tn<8>(t, sums);
+    case 4:
+      return finalize_tn<4>(t, sums);
+    case 2:
+      return finalize_tn<2>(t, sums);
+    default:
+      break;
+  }
+#endif
   int32_t* mem = &ofm_[(static_cast<size_t>(t.r) * wo_ + t.c) * tn];
   if (mg == 0) {
     std::memcpy(mem, sums, sizeof(int32_t) * tn);
@@ -581,7 +696,7 @@ void CnnReconfCore::finalize(const Token& t, const int32_t* sums) {
   output_value(q, t.r, t.c, ng);
 }
 
-void CnnReconfCore::pipeline_exit(uint64_t cycle) {
+inline void CnnReconfCore::pipeline_exit(uint64_t cycle) {
   // The window issued lat_cm_ + lat_tail_ advances ago leaves the Ofmaps store and ReLU; the
   // first window's ConvMAC outputs reach the final chain lat_cm_ advances after it was issued.
   Token& t = ring_[head_];
@@ -600,8 +715,24 @@ void CnnReconfCore::tick(uint64_t cycle) {
     if (start_pending_) begin_layer(cycle);
     if (!busy_) return;
   }
+  switch (tm_) {  // the layer's RegArray word: T_M values
+    case 8:
+      return tick_tm<8>(cycle);
+    case 4:
+      return tick_tm<4>(cycle);
+    case 2:
+      return tick_tm<2>(cycle);
+    default:
+      return tick_tm<1>(cycle);
+  }
+}
+
+template <unsigned TM>
+void CnnReconfCore::tick_tm(uint64_t cycle) {
   ++busy_cycles;
-  load_kernels();  // the Kernels store has its own port; it is not behind the clock enable
+  // The Kernels store has its own port; it is not behind the clock enable. Bank kl_step_ % 2 is
+  // free once every window of step kl_step_ - 2 has left the buffer.
+  if (kl_step_ < steps_ && !(kl_step_ >= 2 && ws_ + 2 <= kl_step_) && !kbank_full_[kl_step_ & 1]) load_kernels();
   if (out_valid_) {
     if (!out_.try_push(out_reg_)) {
       ++out_stall_cycles;  // clock enable low: buffer and pipeline hold
@@ -628,7 +759,7 @@ void CnnReconfCore::tick(uint64_t cycle) {
     // WindowValid: the RegArray holds the newest value of the next window.
     if (shifted_ > 0 && shifted_ - 1 == need_) {
       if (kbank_full_[ws_ & 1]) {
-        issue_window(cycle);
+        issue_window_tm<TM>(cycle);
         issued = true;
       } else {
         wait = true;  // the window stays in the RegArray until its weights are in
@@ -637,17 +768,17 @@ void CnnReconfCore::tick(uint64_t cycle) {
     }
     if (!wait && windows_issued_ < windows_total_ && shifted_ <= need_) {
       if (shifted_ < positions_) {
-        int16_t pos[8];
-        if (next_position(pos)) {
-          shift(pos);
+        if (cur_left_ > 0 || in_.can_pop()) {
+          take_position_tm<TM>(shift_room_tm<TM>());  // the new position enters word 0 of line 0
           shifted = true;
         } else {
+          in_.note_starve();
           ++in_starve_cycles;
           starved = true;
         }
       } else {
         static const int16_t kZero[8] = {};
-        shift(kZero);  // after the last frame: padding rows enter without input
+        std::memcpy(shift_room_tm<TM>(), kZero, TM * sizeof(int16_t));  // after the last frame: padding rows enter without input
         shifted = true;
       }
     }
@@ -662,7 +793,7 @@ void CnnReconfCore::tick(uint64_t cycle) {
     if (shifted_ < positions_ && next_position(pos)) ++shifted_;  // unused tail of the last frame
     ++drain_cycles;
   }
-  head_ = head_ + 1 == ring_.size() ? 0 : head_ + 1;
+  head_ = head_ + 1 == lat_cm_ + lat_tail_ ? 0 : head_ + 1;  // the ring's slots
   ++advances_;
 }
 
