@@ -156,6 +156,7 @@ void Mm2sMover::commit_in_order() {
 }
 
 void Mm2sMover::step(uint64_t cycle) {
+  stalled_now_ = false;
   if (!active()) return;
   ++busy_cycles;
   if (ndone_ != 0) commit_in_order();
@@ -222,14 +223,18 @@ void Mm2sMover::step(uint64_t cycle) {
     } else if (!out_->can_push()) {
       out_->note_stall();  // counts the stall on the stream
       ++stream_stall_cycles;
+      stalled_now_ = true;
     } else {
       const Cmd& c = cmds_[head_];
       // Written in place: the TDATA words of the stream's width are cleared (bytes beyond n are
       // zero), the words above it are never written by this mover and stay zero.
       AxisBeat& b = out_->push_slot();
-      b.data[0] = 0;
-      for (unsigned w = 1; w < strm_words_; ++w) b.data[w] = 0;
-      fifo_.pop(reinterpret_cast<uint8_t*>(b.data.data()), n);
+      if (strm_words_ == 1) {
+        b.data[0] = fifo_.pop_word(n);
+      } else {
+        for (unsigned w = 0; w < strm_words_; ++w) b.data[w] = 0;
+        fifo_.pop(reinterpret_cast<uint8_t*>(b.data.data()), n);
+      }
       b.keep = keep_mask(n);
       b.last = c.tlast && strm_left_ == n;
       b.user = (c.sof && strm_first_) ? 1u : 0u;
@@ -321,6 +326,7 @@ void S2mmMover::receive(uint64_t) {
   if (!in_->can_pop()) {
     in_->note_starve();  // counts the starve cycle on the stream
     ++stream_wait_cycles;
+    starved_now_ = true;
     return;
   }
   if (!e.dropping && fifo_.room() < cfg_.stream_bytes) {
@@ -433,6 +439,7 @@ void S2mmMover::retire() {
 }
 
 void S2mmMover::step(uint64_t cycle) {
+  starved_now_ = false;
   if (!active()) return;
   ++busy_cycles;
   if (error != BusResp::Okay) return;

@@ -7,10 +7,12 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "platform/mem/sparse_memory.h"
+#include "platform/sc/fast_time.h"
 #include "platform/ps7/ps7_cpu.h"
 #include "platform/ps7/sim_ctrl.h"
 #include "platform/sim/config.h"
@@ -511,19 +513,44 @@ struct A9Iss::Impl {
     IssExit exit = IssExit::kNone;
     bool exit_conditional = false;
     uint32_t exit_pc = 0, end = 0;  // the branch's address, the block's fall-through address
-    uint64_t runs = 0;              // executions since it was costed (by class: added up later)
+    uint64_t runs = 0;              // executions not yet in the statistics (count_runs)
   };
   std::unordered_map<uint64_t, Block> blocks;
   // The blocks last looked up, by address (in front of the map; its elements do not move).
+  // A slot holds one address (its block's address bits 12:1 are the slot's number) and what the
+  // block hook needs of its block: the costed size (~0u: to be costed again at the next run),
+  // the cycles, whether it ends with a branch to resolve.
   struct Recent {
     uint64_t addr = ~0ull;
     Block* b = nullptr;
+    double cycles = 0;
+    uint32_t size = ~0u;
+    bool exit = false;
   };
-  std::vector<Recent> recent = std::vector<Recent>(4096);
-  // Instructions by class of the runs of `b` into the statistics.
+  static constexpr size_t kRecentBlocks = 4096;
+  Recent recent[kRecentBlocks];
+  // The block of `addr` in `rc`, decoded and costed if it is new or its size changed.
+  __attribute__((noinline)) void find_block(Recent& rc, uint64_t addr, uint32_t size) {
+    if (rc.addr != addr) {
+      rc.addr = addr;
+      rc.b = &blocks[addr];
+    }
+    Block& b = *rc.b;
+    if (b.size != size || (size && !b.instructions)) decode(b, addr, size);
+    // A block of code that did not decode is decoded again at each run.
+    rc.size = b.size == size && (!size || b.instructions) ? size : ~0u;
+    rc.cycles = b.cycles;
+    rc.exit = b.exit != IssExit::kNone;
+  }
+  // The runs of `b` into the statistics: blocks, instructions, instructions by class.
   void count_runs(Block& b) {
+    st.blocks_executed += b.runs;
+    st.instructions += b.runs * b.instructions;
     for (int k = 0; k < kA9OpCount; ++k) st.by_class[k] += b.runs * b.by_class[k];
     b.runs = 0;
+  }
+  void count_all_runs() {
+    for (auto& b : blocks) count_runs(b.second);
   }
   const Block* pending = nullptr;  // the last block, ending with a branch to resolve
 
@@ -542,36 +569,40 @@ struct A9Iss::Impl {
   std::vector<uint32_t> pf_lines;
   // Tag look-ups the prefetches made (the statistics count the program's accesses only).
   uint64_t l1_pf_allocs = 0, l2_pf_hits = 0, l2_pf_misses = 0;
-  // Lines hit in L1 lately (besides last_line) whose next access is a plain L1 hit: each is in
-  // L1 (dirty if `dirty`) and no prefetch is bringing it. Its eviction, invalidation or clean, or
-  // a prefetch of it, drops it (forget).
-  struct RecentHit {
-    uint32_t line = ~0u;
-    bool dirty = false;
-  };
-  RecentHit recent_hits[4];
-  unsigned recent_next = 0;
+  // Lines hit in L1 lately (besides last_line) whose next access is a plain L1 hit, one per
+  // slot of a direct-mapped table (line number & (kHitSlots - 1)): each is in L1 (dirty if the
+  // entry's low bit is set) and no prefetch is bringing it. An entry is line << 1 | dirty, ~0u
+  // none. Its eviction, invalidation or clean, or a prefetch of it, drops it (forget); another
+  // line of its slot replaces it.
+  static constexpr uint32_t kHitSlots = 1024;
+  uint32_t recent_hits[kHitSlots];
   void remember(uint32_t ln, bool write) {
-    for (RecentHit& h : recent_hits)
-      if (h.line == ln) {
-        h.dirty |= write;
-        return;
-      }
-    recent_hits[recent_next] = RecentHit{ln, write};
-    recent_next = (recent_next + 1) % 4;
+    uint32_t& e = recent_hits[ln & (kHitSlots - 1)];
+    e = (e >> 1) == ln ? e | uint32_t(write) : ln << 1 | uint32_t(write);
   }
   void forget(uint32_t ln) {
-    for (RecentHit& h : recent_hits)
-      if (h.line == ln) h.line = ~0u;
+    uint32_t& e = recent_hits[ln & (kHitSlots - 1)];
+    if ((e >> 1) == ln) e = ~0u;
+  }
+  // True when the access is a plain L1 hit by what recent_hits knows.
+  bool recent_hit(uint32_t ln, bool write) const {
+    const uint32_t e = recent_hits[ln & (kHitSlots - 1)];
+    return (e >> 1) == ln && ((e & 1u) || !write);
   }
   void evicted(const CacheTags::Access& r) {
     if (r.evicted) forget(r.victim >> kLineShift);
   }
   uint32_t code_lo = 0, code_hi = 0;  // the program's code (on_store)
+  uint8_t* store_base = nullptr;      // the DRAM's bytes and their number (on_store)
+  uint64_t store_size = 0;
+  // The bytes of an unaligned store still to be offered again one by one, the next one's address.
+  unsigned store_again = 0;
+  uint64_t store_again_at = 0;
   uint32_t last_line = ~0u;  // the line of the last access (it is in L1) ...
   bool last_dirty = false;   // ... and whether that access wrote it
   uint64_t last_hits = 0;    // accesses to that line, not looked up again
   double period_s = 0;
+  std::optional<FastTime> ft;  // made when the run starts (the time resolution is fixed by then)
 
   // GIC state.
   bool dist_en = false, cpu_en = false;
@@ -595,9 +626,10 @@ struct A9Iss::Impl {
       : p(pp), cpi(c), img(std::move(i)), dram(d), l1(pp.l1d_kb * 1024, pp.l1d_ways, kLine),
         l2(pp.l2_kb * 1024, pp.l2_ways, kLine), bp(pp.bp), pf(pp.prefetch) {
     quantum = p.quantum_cycles;
+    std::fill(std::begin(recent_hits), std::end(recent_hits), ~0u);
   }
 
-  sc_core::sc_time ahead() const { return sc_core::sc_time(local * period_s, sc_core::SC_SEC); }
+  sc_core::sc_time ahead() const { return ft->sec(local * period_s); }
   // The L2's line transfers on the DDR port: posted `local` cycles ahead (SystemC time is
   // behind the CPU's), a fill after bringing SystemC time to the CPU's.
   void post_line(uint32_t addr, bool write) {
@@ -606,7 +638,7 @@ struct A9Iss::Impl {
         hal->l2_post(addr, write, write ? p.line_buffers : p.linefills, ahead());
     if (w == sc_core::SC_ZERO_TIME) return;
     // Every buffer was busy: SystemC time caught up with the CPU's and the CPU waited on.
-    const double waited = w.to_seconds() / period_s;
+    const double waited = ft->seconds(w) / period_s;
     st.mem_stall_cycles += std::max(0.0, waited - local);
     cycles += std::max(waited, local);
     st.cycles = static_cast<uint64_t>(cycles + 0.5);
@@ -617,7 +649,7 @@ struct A9Iss::Impl {
     sync();
     const sc_core::sc_time t0 = sc_core::sc_time_stamp();
     hal->l2_fill(addr);
-    const double stall = (sc_core::sc_time_stamp() - t0).to_seconds() / period_s;
+    const double stall = ft->seconds(sc_core::sc_time_stamp() - t0) / period_s;
     st.mem_stall_cycles += stall;
     cycles += stall;
     st.cycles = static_cast<uint64_t>(cycles + 0.5);
@@ -641,7 +673,7 @@ struct A9Iss::Impl {
         sync();
         const sc_core::sc_time t0 = sc_core::sc_time_stamp();
         hal->l2_wait(uint64_t(ln) << kLineShift);
-        const double stall = (sc_core::sc_time_stamp() - t0).to_seconds() / period_s;
+        const double stall = ft->seconds(sc_core::sc_time_stamp() - t0) / period_s;
         st.mem_stall_cycles += stall;
         cycles += stall;
         st.cycles = static_cast<uint64_t>(cycles + 0.5);
@@ -716,22 +748,23 @@ struct A9Iss::Impl {
   }
   // One load or store to the DDR range.
   void data_access(uint32_t a, bool write) {
-    if ((a >> kLineShift) == last_line && (last_dirty || !write)) {
+    const uint32_t ln = a >> kLineShift;
+    if (ln == last_line && (last_dirty || !write)) {
+      ++last_hits;
+      return;
+    }
+    last_line = ln;
+    last_dirty = write;
+    if (recent_hit(ln, write)) {  // what the look-up would do
       ++last_hits;
       return;
     }
     look_up(a, write);
   }
-  // An access data_access could not answer from the last line.
+  // An access data_access could not answer from the last line or the recent hits (last_line
+  // and last_dirty are the access's already).
   __attribute__((noinline)) void look_up(uint32_t a, bool write) {
     const uint32_t ln = a >> kLineShift;
-    last_line = ln;
-    last_dirty = write;
-    for (const RecentHit& h : recent_hits)
-      if (h.line == ln && (h.dirty || !write)) {  // what the look-up below would do
-        ++last_hits;
-        return;
-      }
     const CacheTags::Access r = l1.access(a, write);
     if (r.hit) {
       if (!arriving.empty()) await(ln, !write);
@@ -767,8 +800,8 @@ struct A9Iss::Impl {
   // the same line beside it).
   void l2_maintenance(uint32_t a, uint32_t pa) {
     last_line = ~0u;
-    for (RecentHit& h : recent_hits) h.line = ~0u;
     const uint32_t line = pa & ~(kLine - 1);
+    if (a != kL2cSync) forget(line >> kLineShift);  // invalidated or cleaned in L1
     if (a == kL2cSync) {
       sync();
       hal->l2_drain();
@@ -789,7 +822,7 @@ struct A9Iss::Impl {
   }
 
   // Resolves the branch that ended the last block: `next` is where execution went on.
-  void resolve_branch(uint32_t next) {
+  __attribute__((noinline)) void resolve_branch(uint32_t next) {
     const Block& b = *pending;
     pending = nullptr;
     const bool taken = !b.exit_conditional || next != b.end;
@@ -1086,20 +1119,27 @@ struct A9Iss::Impl {
   // Callbacks.
   static void on_block(uc_engine* uc, uint64_t addr, uint32_t size, void* u) {
     Impl& s = *static_cast<Impl*>(u);
-    if (s.pending) s.resolve_branch(uint32_t(addr));
+    if (const Block* pb = s.pending) {
+      if (pb->exit == IssExit::kDirect && pb->exit_conditional) {  // resolve_branch's common case
+        s.pending = nullptr;
+        ++s.st.cond_branches;
+        if (!s.bp.conditional(pb->exit_pc, uint32_t(addr) != pb->end)) {
+          ++s.st.mispredictions;
+          s.local += s.cpi.a9.mispredict_penalty;
+        }
+      } else {
+        s.resolve_branch(uint32_t(addr));
+      }
+    }
     if ((s.local >= s.quantum || s.synced) && s.catch_up()) {
       uc_emu_stop(uc);
       return;
     }
-    Recent& rc = s.recent[(addr >> 1) & (s.recent.size() - 1)];
-    if (rc.addr != addr) rc.addr = addr, rc.b = &s.blocks[addr];
-    Block& b = *rc.b;
-    if (b.size != size || (size && !b.instructions)) s.decode(b, addr, size);
-    if (b.exit != IssExit::kNone) s.pending = &b;
-    s.local += b.cycles;
-    s.st.instructions += b.instructions;
-    ++s.st.blocks_executed;
-    ++b.runs;
+    Recent& rc = s.recent[(addr >> 1) & (kRecentBlocks - 1)];
+    if (rc.addr != addr || rc.size != size) s.find_block(rc, addr, size);
+    if (rc.exit) s.pending = rc.b;
+    s.local += rc.cycles;
+    ++rc.b->runs;
   }
   // SystemC time catches up with the CPU's; true when a pending interrupt is to be taken before
   // the block whose hook runs (stopped there, the block has not run).
@@ -1173,19 +1213,37 @@ struct A9Iss::Impl {
     uc_emu_stop(uc);
   }
 
-  static void on_mem(uc_engine*, uc_mem_type type, uint64_t addr, int, int64_t, void* u) {
-    static_cast<Impl*>(u)->data_access(uint32_t(addr), type == UC_MEM_WRITE);
+  // A load from the DRAM (the stores' accesses are on_store's).
+  static void on_mem(uc_engine*, uc_mem_type, uint64_t addr, int, int64_t, void* u) {
+    static_cast<Impl*>(u)->data_access(uint32_t(addr), false);
   }
 
-  // A store to the DRAM (mapped read-only, open): into the store's bytes. An unaligned one is
-  // offered again byte by byte, each with its own value: the same bytes again. Translated code
-  // of the bytes a store into the program's code changed is dropped (the block that stored
-  // goes on as translated, as a core goes on with what it fetched until an ISB).
+  // A store to the DRAM (mapped read-only, open): its access to the data caches, then its
+  // bytes. An unaligned one is offered again byte by byte after that (unicorn's write hook,
+  // which the access would take otherwise, sees the store once), each byte with its own value:
+  // the same bytes again, no access. Translated code of the bytes a store into the program's
+  // code changed is dropped (the block that stored goes on as translated, as a core goes on
+  // with what it fetched until an ISB).
   static bool on_store(uc_engine* uc, uc_mem_type, uint64_t addr, int size, int64_t value, void* u) {
     Impl& s = *static_cast<Impl*>(u);
+    if (s.store_again && size == 1 && addr == s.store_again_at) {
+      --s.store_again;
+      ++s.store_again_at;
+    } else {
+      s.store_again = 0;
+      if (s.p.caches) s.data_access(uint32_t(addr), true);
+      if (size > 1 && (addr & uint64_t(size - 1))) s.store_again = unsigned(size), s.store_again_at = addr;
+    }
     const uint64_t v = static_cast<uint64_t>(value);
-    if (size < 1 || size > 8 || !s.dram.contains(addr, uint64_t(size))) return false;
-    std::memcpy(s.dram.data() + addr, &v, size_t(size));  // little-endian host and guest
+    if (size < 1 || size > 8 || addr >= s.store_size || uint64_t(size) > s.store_size - addr) return false;
+    uint8_t* const d = s.store_base + addr;
+    switch (size) {  // little-endian host and guest
+      case 1: *d = uint8_t(v); break;
+      case 2: std::memcpy(d, &v, 2); break;
+      case 4: std::memcpy(d, &v, 4); break;
+      case 8: std::memcpy(d, &v, 8); break;
+      default: std::memcpy(d, &v, size_t(size)); break;
+    }
     if (addr < s.code_hi && addr + uint64_t(size) > s.code_lo)
       uc_ctl_remove_cache(uc, uint64_t(addr), uint64_t(addr + uint64_t(size)));
     return true;
@@ -1225,7 +1283,9 @@ struct A9Iss::Impl {
     // looking for translated code to invalidate (notdirty_write, on every store to RAM);
     // on_store invalidates the translations of what a store into the program's code changed.
     if (dram_bytes) {
-      check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, dram.data()), "DRAM");
+      store_base = dram.data();
+      store_size = dram.size();
+      check(uc_mem_map_ptr(uc, 0, dram_bytes, UC_PROT_ALL, store_base), "DRAM");
       check(uc_mem_protect(uc, 0, dram_bytes, UC_PROT_READ | UC_PROT_EXEC), "DRAM stores");
       uc_hook h;
       check(uc_hook_add(uc, &h, UC_HOOK_MEM_WRITE_PROT, reinterpret_cast<void*>(on_store), this, 0, dram_bytes - 1),
@@ -1248,7 +1308,7 @@ struct A9Iss::Impl {
     check(uc_hook_add(uc, &h, UC_HOOK_BLOCK, reinterpret_cast<void*>(on_block), this, 1, 0), "block hook");
     check(uc_hook_add(uc, &h, UC_HOOK_INTR, reinterpret_cast<void*>(on_intr), this, 1, 0), "exception hook");
     if (p.caches && dram_bytes)
-      check(uc_hook_add(uc, &h, UC_HOOK_MEM_READ | UC_HOOK_MEM_WRITE, reinterpret_cast<void*>(on_mem), this, 0,
+      check(uc_hook_add(uc, &h, UC_HOOK_MEM_READ, reinterpret_cast<void*>(on_mem), this, 0,
                         dram_bytes - 1),
             "data cache hook");
     check(uc_hook_add(uc, &h, UC_HOOK_MEM_UNMAPPED, reinterpret_cast<void*>(on_unmapped), this, 1, 0),
@@ -1273,7 +1333,7 @@ A9Iss::~A9Iss() {
 const ElfImage& A9Iss::image() const { return impl_->img; }
 const A9Iss::Stats& A9Iss::stats() const {
   Impl& s = *impl_;
-  for (auto& b : s.blocks) s.count_runs(b.second);
+  s.count_all_runs();
   s.st.l1_hits = s.l1.hits + s.last_hits;
   s.st.l1_misses = s.l1.misses - s.l1_pf_allocs;
   s.st.l1_writebacks = s.l1.writebacks;
@@ -1305,6 +1365,7 @@ int A9Iss::run(Hal& hal) {
   Impl& s = *impl_;
   s.hal = &hal;
   s.period_s = 1.0 / (hal.counts_per_second() * 2.0);
+  s.ft.emplace();
   s.open();
   s.set_reg(UC_ARM_REG_PC, s.img.entry);
   while (true) {
@@ -1339,6 +1400,7 @@ int A9Iss::run(Hal& hal) {
   if (s.p.caches) hal.l2_drain();
   // The executed code is the CPU's compute (its busy share names the PS in the bottleneck),
   // less the busy-waits the firmware declared.
+  s.count_all_runs();
   hal.count_executed(s.cycles - s.idle_cycles, s.st.instructions);
   uc_close(s.uc);
   s.uc = nullptr;

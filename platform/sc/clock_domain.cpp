@@ -150,6 +150,7 @@ ClockDomain::ClockDomain(sc_core::sc_module_name name, double mhz, unsigned quan
   if (period_.value() != 0) exact_cycles_ = ((1ull << 52) - 1) / period_.value();
   SC_THREAD(run);
   all_domains().push_back(this);
+  eng_.set_dormancy(true);
 }
 
 ClockDomain::~ClockDomain() {
@@ -160,6 +161,7 @@ ClockDomain::~ClockDomain() {
 void ClockDomain::end_of_run() {
   const uint64_t tv = sc_core::sc_time_stamp().value();
   for (ClockDomain* d : all_domains()) {
+    d->eng_.settle();
     if (!d->sleeping_) continue;
     const uint64_t end = tv / d->period_.value() + 1;  // the first cycle whose edge is later
     if (end > d->eng_.cycle()) {
@@ -182,6 +184,7 @@ TlmMasterPort& ClockDomain::add_master(const std::string& name, unsigned max_out
 
 void ClockDomain::set_tracing(bool on) {
   tracing_ = on;
+  set_dormancy(dormancy_);
   if (on)
     for (auto& m : masters_) m->trace_channels();
 }
@@ -189,6 +192,8 @@ void ClockDomain::set_tracing(bool on) {
 void ClockDomain::add_irq(std::function<bool()> probe, sc_core::sc_signal<bool>& out,
                           const RegBank* regs) {
   irqs_.push_back(Irq{std::move(probe), &out, false, regs, regs ? regs->version() - 1 : 0});
+  if (!regs || !regs->share_version(&irq_reg_changes_)) ++irqs_unshared_;
+  irq_reg_changes_seen_ = ~0ull;  // the new output is sampled after the next cycle
 }
 
 uint64_t ClockDomain::add_barrier(const sc_time& t) {
@@ -239,6 +244,7 @@ void ClockDomain::sync_to(uint64_t c) {
   const sc_time tc = time_of(c);
   const sc_time now = sc_core::sc_time_stamp();
   if (tc > now) {
+    eng_.settle();
     wait(tc - now);
     ++waits_;
     ++syncs;
@@ -251,23 +257,30 @@ bool ClockDomain::after_cycle(uint64_t c) {
     for (auto& f : cycle_hooks_) f(c);
   const bool unsent = unsent_bursts_ != 0;
   bool irq_change = false;
-  for (auto& q : irqs_) {
-    if (q.regs) {
-      const uint64_t v = q.regs->version();
-      if (v == q.seen) continue;  // the registers it is a function of did not change
-      if (q.probe() == q.last) {
-        q.seen = v;
+  // No register an output is a function of changed since every output was sampled: skip.
+  const uint64_t marks = irq_reg_changes_;
+  if (irqs_unshared_ != 0 || marks != irq_reg_changes_seen_) {
+    irq_reg_changes_seen_ = marks;
+    for (auto& q : irqs_) {
+      if (q.regs) {
+        const uint64_t v = q.regs->version();
+        if (v == q.seen) continue;  // the registers it is a function of did not change
+        if (q.probe() == q.last) {
+          q.seen = v;
+          continue;
+        }
+      } else if (q.probe() == q.last) {
         continue;
       }
-    } else if (q.probe() == q.last) {
-      continue;
+      irq_change = true;
     }
-    irq_change = true;
+    if (irq_change) irq_reg_changes_seen_ = ~0ull;  // sampled again after the sync below
   }
   if (!unsent && !irq_change && !tracing_) return true;
   sync_to(c);
   for (auto& m : masters_)
     if (m->has_unsent()) m->send_all();
+  const uint64_t marks2 = irq_reg_changes_;
   for (auto& q : irqs_) {  // after the wait: what the kernel did meanwhile counts too
     if (q.regs && q.regs->version() == q.seen) continue;
     const bool v = q.probe();
@@ -280,6 +293,7 @@ bool ClockDomain::after_cycle(uint64_t c) {
       ++waits_;  // a bound that depends on the domain's own lines (ZynqPs) is asked again
     }
   }
+  irq_reg_changes_seen_ = marks2;
   if (tracing_)
     for (auto& f : trace_hooks_) f();
   return false;
@@ -292,6 +306,7 @@ void ClockDomain::run() {
     if (!barriers_.empty() && *barriers_.begin() <= c) {
       // A register access lands on this cycle: be there, and let it happen first.
       const sc_time tc = time_of(c);
+      eng_.settle();
       if (tc > now) {
         wait(tc - now);
         ++waits_;
@@ -312,6 +327,7 @@ void ClockDomain::run() {
         wake_ev_.notify(te > now ? te - now : SC_ZERO_TIME);
       }
       sleeping_ = true;
+      eng_.settle();
       wait(wake_ev_);
       ++waits_;
       sleeping_ = false;
@@ -354,6 +370,7 @@ void ClockDomain::run() {
       bool need = tracing_ || c - last_sync_cycle_ >= quantum_ || (bounded && tc >= horizon);
       for (size_t i = 0; !need && i < horizons_.size(); ++i) need = tc >= horizon_of(horizons_[i]);
       if (need) {
+        eng_.settle();
         wait(tc - now);
         ++waits_;
         ++syncs;

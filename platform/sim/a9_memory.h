@@ -22,9 +22,11 @@
 // ahead it runs (`depth`) and how many misses confirm a stream are not in the TRM: parameters.
 //
 // LineTable: a map from line numbers to small records (the lines a prefetch is bringing), an
-// open-addressing hash table: a look-up that finds nothing costs a probe or two and no heap
-// node is made or freed per line.
+// open-addressing hash table: no heap node is made or freed per line. Beside it, the number of
+// keys per value of the key's low bits: a look-up of a key none shares them with costs one
+// read.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -65,11 +67,12 @@ class CacheTags {
 template <typename T>
 class LineTable {
  public:
-  LineTable() { slots_.resize(16); }
+  LineTable() : count_(kCounts, 0) { slots_.resize(16); }
   bool empty() const { return n_ == 0; }
   size_t size() const { return n_; }
   // The record of `key`, nullptr if there is none (valid until the next put or erase).
   T* find(uint32_t key) {
+    if (!count_[key & (kCounts - 1)]) return nullptr;
     for (size_t i = home(key);; i = (i + 1) & mask()) {
       Slot& s = slots_[i];
       if (s.key == key) return &s.value;
@@ -84,12 +87,14 @@ class LineTable {
     }
     if (2 * (n_ + 1) > slots_.size()) grow();
     place(key, value);
+    ++count_[key & (kCounts - 1)];
     ++n_;
   }
   // Removes the record `v` points to (from find).
   void erase(T* v) {
     size_t i = static_cast<size_t>(reinterpret_cast<Slot*>(reinterpret_cast<char*>(v) - offsetof(Slot, value)) -
                                    slots_.data());
+    --count_[slots_[i].key & (kCounts - 1)];
     slots_[i].key = kEmpty;
     --n_;
     // Backward shift: the records after it in the probe run move into the gap if their home
@@ -111,8 +116,13 @@ class LineTable {
     std::vector<Slot> old(slots_.size());
     old.swap(slots_);
     n_ = 0;
+    std::fill(count_.begin(), count_.end(), uint16_t{0});
     for (const Slot& s : old)
-      if (s.key != kEmpty && !pred(s.key, s.value)) place(s.key, s.value), ++n_;
+      if (s.key != kEmpty && !pred(s.key, s.value)) {
+        place(s.key, s.value);
+        ++count_[s.key & (kCounts - 1)];
+        ++n_;
+      }
   }
 
  private:
@@ -135,6 +145,10 @@ class LineTable {
     for (const Slot& s : old)
       if (s.key != kEmpty) place(s.key, s.value);
   }
+  // Keys per value of their low bits (line numbers of 32-bit addresses have 27 bits: at most
+  // 2^15 keys share a value).
+  static constexpr uint32_t kCounts = 4096;
+  std::vector<uint16_t> count_;
   std::vector<Slot> slots_;
   size_t n_ = 0;
 };
@@ -161,6 +175,12 @@ class A9Prefetcher {
   void miss(uint32_t addr, std::vector<uint32_t>& out);
   // The program used a line the prefetcher fetched: its stream goes on (lines to `out`).
   void used(uint32_t addr, std::vector<uint32_t>& out);
+  // x / stride < k (C++ division, truncating) for k >= 1, without dividing: with y = x times the
+  // sign of the stride, y / |stride| < k is y < k |stride| (a negative y gives 0 or less).
+  static bool strides_below(int32_t x, int32_t stride, int32_t k) {
+    const int64_t y = stride < 0 ? -int64_t{x} : int64_t{x};
+    return y < int64_t{k} * (stride < 0 ? -int64_t{stride} : int64_t{stride});
+  }
 
  private:
   struct Stream {
@@ -181,7 +201,14 @@ class A9BranchPredictor {
  public:
   explicit A9BranchPredictor(const BranchPredictorParams& p);
   // Each returns true when the branch was predicted right, and learns its outcome.
-  bool conditional(uint32_t pc, bool taken);
+  bool conditional(uint32_t pc, bool taken) {
+    uint8_t& c = ghb_[((pc >> 1) ^ history_) & ghb_mask_];
+    const bool predicted = c >= 2;
+    if (taken && c < 3) ++c;
+    if (!taken && c > 0) --c;
+    history_ = ((history_ << 1) | (taken ? 1u : 0u)) & ghb_mask_;
+    return predicted == taken;
+  }
   bool indirect(uint32_t pc, uint32_t target);
   void call(uint32_t return_addr);
   bool ret(uint32_t target);
