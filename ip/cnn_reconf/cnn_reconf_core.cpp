@@ -495,9 +495,9 @@ inline void CnnReconfCore::advance_window_pointer() {
 // The same masking as convmac_window over the RegArray: window row s is line K-1-s, column t
 // (inside the ifmap) word j-x0-t, and the coefficients sit at word K-1-t of the line, so a row's
 // valid columns are one contiguous range of words in both, the coefficients d = x0+K-1-j words
-// further (the right padding). A window inside the ifmap is one dot product per CE over the
-// RegArray as it stands; a border window's valid words are copied to where their coefficients
-// are, in a zeroed copy (bord_), and go through the same kernel. Each CE's total in out[n] (the
+// further (the right padding). A border window's valid words are copied to where their
+// coefficients are, in a zeroed copy (bord_), and go through the kernel that runs the windows
+// inside the ifmap over the RegArray as it stands. Each CE's total in out[n] (the
 // sums are exact in 32 bits: see cnn_reconf_dots.h).
 template <unsigned TM>
 void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
@@ -508,10 +508,8 @@ void CnnReconfCore::dot_window(int y0, int x0, int j, int32_t* out) {
   const unsigned bank = ws_ & 1;
   const int s_lo = std::max(0, -y0), s_hi = std::min(k - 1, h - 1 - y0);
   const int t_lo = std::max(0, -x0), t_hi = std::min(k - 1, w - 1 - x0);
-  if (s_lo == 0 && s_hi == k - 1 && t_lo == 0 && t_hi == k - 1) {  // the whole window is inside
-    ce_dots(ra, bank, out);
-    return;
-  }
+  // A window wholly inside the ifmap never comes here: issue_window_tm() runs it on the
+  // RegArray directly (row_inside_, col_inside_ are the same test per output row and column).
   if (s_lo > s_hi || t_lo > t_hi) {
     std::fill_n(out, cfg_.t_n, int32_t{0});
     return;
